@@ -1,0 +1,53 @@
+"""The bilinear (w-plane) transform of a polynomial in z.
+
+``z = (1 + w)/(1 - w)`` maps the unit disc onto the open left half-plane, so a
+polynomial in z is Schur-stable iff ``(1 - w)^n P((1 + w)/(1 - w))`` is Hurwitz
+(Ogata, *Discrete-Time Control Systems*, 2nd ed., §4-3, "the bilinear
+transformation coupled with the Routh stability criterion").  The seed report
+uses ``z = (s + 1)/(s - 1)`` (i.e. ``w = 1/s``, which also maps the left
+half-plane onto itself); both are offered.
+"""
+
+from __future__ import annotations
+
+import sympy as sp
+
+from . import _checks
+
+__all__ = ["bilinear", "MAPPINGS"]
+
+#: name -> (z as a function of w, the factor that clears the denominators)
+MAPPINGS = {
+    "standard": (lambda w: (1 + w) / (1 - w), lambda w: 1 - w),
+    "report": (lambda w: (w + 1) / (w - 1), lambda w: w - 1),
+}
+
+
+def bilinear(poly, z, w, mapping="standard"):
+    """The w-plane polynomial ``(den)^n P(z(w))``, expanded in ``w``.
+
+    Parameters
+    ----------
+    poly : Expr
+        Polynomial in ``z`` of degree ``n >= 1``.
+    z, w : Symbol
+    mapping : {"standard", "report"}
+        ``"standard"``: ``z = (1 + w)/(1 - w)`` (Ogata); ``"report"``:
+        ``z = (w + 1)/(w - 1)``, the seed report's eq. (7).
+
+    Examples
+    --------
+    >>> import sympy as sp
+    >>> z, s = sp.symbols('z s'); g, T = sp.symbols('g T', positive=True)
+    >>> sp.collect(bilinear(z**2 - z + g*T, z, s, mapping="report"), s)  # eq. (8)
+    T*g + s**2*T*g + s*(2 - 2*T*g) + 2
+    """
+    if mapping not in MAPPINGS:
+        raise ValueError(f"mapping must be one of {sorted(MAPPINGS)}, got {mapping!r}")
+    w = _checks.as_symbol(w, "w")
+    p = _checks.as_polynomial(_checks.exact(poly, "poly"), z, "poly")
+    if w in p.free_symbols:
+        raise ValueError(f"poly already contains the w-plane variable {w}")
+    z_of_w, clear = MAPPINGS[mapping]
+    n = p.degree()
+    return sp.expand(sp.cancel(p.as_expr().subs(z, z_of_w(w)) * clear(w) ** n))

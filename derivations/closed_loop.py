@@ -1,0 +1,85 @@
+"""Unity negative feedback around a controller and a plant in z.
+
+``H(z) = C(z) G(z) / (1 + C(z) G(z))``; with ``C G = N/D`` in lowest terms the
+characteristic polynomial is ``D + N`` (Ogata, *Discrete-Time Control
+Systems*, 2nd ed., §3-5).
+"""
+
+from __future__ import annotations
+
+import sympy as sp
+
+from . import _checks
+
+__all__ = ["closed_loop", "characteristic_polynomial", "difference_equation"]
+
+
+def _loop_parts(C, G, z):
+    z = _checks.as_symbol(z, "z")
+    C = _checks.exact(C, "C")
+    G = _checks.exact(G, "G")
+    num, den = _checks.as_rational_function(sp.cancel(C * G), z, "C*G")
+    if num.is_zero:
+        raise ValueError("the loop gain C*G is zero: there is no feedback loop")
+    return z, num, den
+
+
+def characteristic_polynomial(C, G, z):
+    """Characteristic polynomial ``D(z) + N(z)`` of ``1 + C(z) G(z) = 0``.
+
+    Normalised to be monic in ``z`` when the leading coefficient is a number
+    or a product of symbols; its roots are the closed-loop poles.
+
+    Examples
+    --------
+    >>> import sympy as sp
+    >>> z = sp.Symbol('z'); g, T = sp.symbols('g T', positive=True)
+    >>> characteristic_polynomial(g, T/(z**2 - z), z)   # the report's loop
+    T*g + z**2 - z
+    """
+    z, num, den = _loop_parts(C, G, z)
+    poly = sp.Poly(den.as_expr() + num.as_expr(), z)
+    if poly.degree() < 1:
+        raise ValueError(f"the loop C*G = {C*G} gives a constant characteristic polynomial")
+    return sp.expand(poly.as_expr() / poly.LC())
+
+
+def closed_loop(C, G, z):
+    """Closed-loop pulse transfer function ``C G / (1 + C G)``.
+
+    Examples
+    --------
+    >>> import sympy as sp
+    >>> z = sp.Symbol('z'); g, T = sp.symbols('g T', positive=True)
+    >>> closed_loop(g, T/(z**2 - z), z)                  # the report's eq. (4)
+    T*g/(T*g + z**2 - z)
+    """
+    z, num, den = _loop_parts(C, G, z)
+    total = sp.Poly(den.as_expr() + num.as_expr(), z)
+    lc = total.LC()
+    return sp.expand(num.as_expr() / lc) / sp.expand(total.as_expr() / lc)
+
+
+def difference_equation(H, z, k, y=sp.Function("y"), u=sp.Function("u")):
+    """The difference equation ``y(k) = ...`` realising ``Y/U = H(z)``.
+
+    ``H = (b_0 z^m + ...) / (z^n + a_1 z^{n-1} + ...)`` becomes
+    ``y(k) = -a_1 y(k-1) - ... + b_0 u(k-n+m) + ...`` (shift form).
+
+    Examples
+    --------
+    >>> import sympy as sp
+    >>> z = sp.Symbol('z'); k = sp.Symbol('k', integer=True)
+    >>> g, T = sp.symbols('g T', positive=True)
+    >>> difference_equation(g*T/(z**2 - z + g*T), z, k)
+    Eq(y(k), -T*g*y(k - 2) + T*g*u(k - 2) + y(k - 1))
+    """
+    z = _checks.as_symbol(z, "z")
+    k = _checks.as_symbol(k, "k")
+    num, den = _checks.as_rational_function(_checks.exact(H, "H"), z, "H")
+    if num.degree() > den.degree():
+        raise ValueError(f"H = {H} is improper: the difference equation would not be causal")
+    n, lc = den.degree(), den.LC()
+    rhs = -sp.Add(*(c / lc * y(k - (n - i)) for (i,), c in den.terms() if i < n))
+    rhs += sp.Add(*(c / lc * u(k - (n - i)) for (i,), c in num.terms()))
+    return sp.Eq(y(k), rhs)

@@ -1,0 +1,176 @@
+"""Step-response metrics of sampled data: rise time, settling time, overshoot.
+
+Definitions (``convention="servo-z"``, the default), for samples ``y[i]`` at
+times ``t[i]``, start value ``y0 = y[0]`` and final value ``y_f`` (the
+reference ``r`` unless ``final`` is given):
+
+* **rise time** -- time of the first sample at or beyond 90 % of the step
+  ``y0 + 0.9 (y_f - y0)`` minus that of the first sample at or beyond 10 %
+  (samples only, no interpolation: the signal exists only at the samples);
+* **settling time** -- time of the first sample from which every later sample
+  stays within ``band * |y_f - y0|`` of ``y_f`` (inclusive).  If the last
+  sample is outside the band the response *did not settle* (unstable, or the
+  record is too short);
+* **overshoot** -- ``max(0, (peak - y_f)/(y_f - y0)) * 100`` % with the peak
+  taken in the step's direction; **peak time** its first sample;
+* **steady-state error** -- ``r - y[-1]``, only if the response settled.
+
+``convention="python-control"`` reproduces ``control.step_info`` on the same
+arrays: levels relative to 0, ``y_f = y[-1]`` unless given, a sample is
+outside the band when ``|y/y_f - 1| >= band`` (default 0.02), overshoot
+relative to ``y_f``, peak of ``|y|``.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import asdict, dataclass
+
+import numpy as np
+
+__all__ = ["StepMetrics", "step_metrics", "DID_NOT_SETTLE", "DID_NOT_RISE", "Verdict"]
+
+
+class Verdict(str):
+    """A metric that has no value, e.g. ``"did not settle"``.
+
+    It is a string, so it prints in tables, and any arithmetic on it fails
+    loudly instead of producing a number.
+    """
+
+    def __repr__(self) -> str:
+        return str(self)
+
+
+DID_NOT_SETTLE = Verdict("did not settle")
+DID_NOT_RISE = Verdict("did not reach 90 %")
+
+
+@dataclass(frozen=True)
+class StepMetrics:
+    """Metrics of one step response; see :mod:`derivations.metrics` for definitions."""
+
+    rise_time: float | Verdict
+    settling_time: float | Verdict
+    overshoot_percent: float
+    peak: float
+    peak_time: float
+    steady_state_error: float | Verdict
+    final_value: float
+    band: float
+    convention: str
+
+    @property
+    def settled(self) -> bool:
+        return not isinstance(self.settling_time, Verdict)
+
+    def as_dict(self) -> dict:
+        return asdict(self)
+
+
+def _validate(t, y, r, band):
+    t = np.asarray(t, dtype=float)
+    y = np.asarray(y, dtype=float)
+    if t.ndim != 1 or y.ndim != 1 or len(t) != len(y):
+        raise ValueError(f"t and y must be 1-D arrays of equal length, got shapes {t.shape} and {y.shape}")
+    if len(t) < 2:
+        raise ValueError("need at least two samples")
+    if not (np.all(np.isfinite(t)) and np.all(np.isfinite(y))):
+        raise ValueError("t and y must be finite (no nan or inf)")
+    if np.any(np.diff(t) <= 0):
+        i = int(np.nonzero(np.diff(t) <= 0)[0][0])
+        raise ValueError(f"t must be strictly increasing (t[{i}] = {t[i]}, t[{i + 1}] = {t[i + 1]})")
+    if not (isinstance(r, (int, float, np.floating, np.integer)) and math.isfinite(r)):
+        raise ValueError(f"reference r must be a finite number, got {r!r}")
+    if not (0 < band < 1):
+        raise ValueError(f"band must be between 0 and 1 (a fraction, 0.05 = 5 %), got {band}")
+    return t, y
+
+
+def _first_at_or_beyond(y, level, direction):
+    hits = np.nonzero(direction * (y - level) >= 0)[0]
+    return int(hits[0]) if hits.size else None
+
+
+def step_metrics(t, y, r, band=0.05, *, final=None, convention="servo-z") -> StepMetrics:
+    """Rise time, settling time, overshoot, peak, steady-state error of a step response.
+
+    Parameters
+    ----------
+    t, y : array_like
+        Sample times (strictly increasing) and values.
+    r : float
+        The reference (step size for a step from 0).
+    band : float
+        Settling band as a fraction of the step (0.05 = 5 %, the report's
+        Table 8).  With ``convention="python-control"`` and ``band=None`` it
+        is python-control's 0.02.
+    final : float, optional
+        Final value the response should settle at; default ``r`` (servo-z) or
+        ``y[-1]`` (python-control).
+    convention : {"servo-z", "python-control"}
+
+    Returns
+    -------
+    StepMetrics
+        Times in the units of ``t``; ``DID_NOT_SETTLE``/``DID_NOT_RISE`` where
+        the data give no value.
+
+    Examples
+    --------
+    >>> m = step_metrics([0, 1, 2, 3, 4, 5], [0, 0.5, 0.95, 1.1, 1.0, 1.0], r=1)
+    >>> m.rise_time, m.settling_time, round(m.overshoot_percent, 6)
+    (1.0, 4.0, 10.0)
+    >>> step_metrics([0, 1, 2], [0, 2, 4], r=1).settling_time
+    did not settle
+    """
+    if convention not in ("servo-z", "python-control"):
+        raise ValueError(f"convention must be 'servo-z' or 'python-control', got {convention!r}")
+    if band is None:
+        if convention != "python-control":
+            raise ValueError("band=None is only meaningful with convention='python-control'")
+        band = 0.02
+    t, y = _validate(t, y, r, band)
+    if convention == "python-control":
+        return _python_control(t, y, r, band, final)
+    y0 = float(y[0])
+    y_f = float(r if final is None else final)
+    step = y_f - y0
+    if step == 0:
+        raise ValueError("the final value equals the start value: there is no step to measure")
+    direction = 1.0 if step > 0 else -1.0
+    i10 = _first_at_or_beyond(y, y0 + 0.1 * step, direction)
+    i90 = _first_at_or_beyond(y, y0 + 0.9 * step, direction)
+    rise = float(t[i90] - t[i10]) if i90 is not None else DID_NOT_RISE
+    inside = np.abs(y - y_f) <= band * abs(step) * (1 + 1e-12)
+    if inside[-1]:
+        outside = np.nonzero(~inside)[0]
+        settle_index = int(outside[-1]) + 1 if outside.size else 0
+        settling = float(t[settle_index])
+        error = float(r - y[-1])
+    else:
+        settling = error = DID_NOT_SETTLE
+    peak_index = int(np.argmax(direction * y))
+    peak = float(y[peak_index])
+    overshoot = max(0.0, (peak - y_f) / step) * 100.0
+    return StepMetrics(rise, settling, overshoot, peak, float(t[peak_index]), error, y_f, band,
+                       convention)
+
+
+def _python_control(t, y, r, band, final):
+    y_f = float(y[-1] if final is None else final)
+    if y_f == 0:
+        raise ValueError("python-control's definitions need a non-zero final value")
+    sign = np.sign(y_f)
+    i10 = _first_at_or_beyond(y, 0.1 * y_f, sign)
+    i90 = _first_at_or_beyond(y, 0.9 * y_f, sign)
+    rise = float(t[i90] - t[i10]) if i90 is not None else DID_NOT_RISE
+    outside = np.nonzero(np.abs(y / y_f - 1) >= band)[0]
+    settle_index = 0 if outside.size == 0 else int(outside[-1]) + 1
+    settling = float(t[settle_index]) if settle_index < len(t) else DID_NOT_SETTLE
+    dy = np.abs((sign * y).max()) - abs(y_f)
+    overshoot = float(abs(100.0 * dy / y_f)) if dy > 0 else 0.0
+    peak_index = int(np.abs(y).argmax())
+    error = float(r - y[-1]) if settle_index < len(t) else DID_NOT_SETTLE
+    return StepMetrics(rise, settling, overshoot, float(abs(y[peak_index])), float(t[peak_index]),
+                       error, y_f, band, "python-control")
