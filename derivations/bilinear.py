@@ -40,7 +40,7 @@ def bilinear(poly, z, w, mapping="standard"):
     >>> import sympy as sp
     >>> z, s = sp.symbols('z s'); g, T = sp.symbols('g T', positive=True)
     >>> sp.collect(bilinear(z**2 - z + g*T, z, s, mapping="report"), s)  # eq. (8)
-    T*g + s**2*T*g + s*(2 - 2*T*g) + 2
+    T*g*s**2 + T*g + s*(-2*T*g + 2) + 2
     """
     if mapping not in MAPPINGS:
         raise ValueError(f"mapping must be one of {sorted(MAPPINGS)}, got {mapping!r}")

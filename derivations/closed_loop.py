@@ -72,7 +72,7 @@ def difference_equation(H, z, k, y=sp.Function("y"), u=sp.Function("u")):
     >>> z = sp.Symbol('z'); k = sp.Symbol('k', integer=True)
     >>> g, T = sp.symbols('g T', positive=True)
     >>> difference_equation(g*T/(z**2 - z + g*T), z, k)
-    Eq(y(k), -T*g*y(k - 2) + T*g*u(k - 2) + y(k - 1))
+    Eq(y(k), T*g*u(k - 2) - T*g*y(k - 2) + y(k - 1))
     """
     z = _checks.as_symbol(z, "z")
     k = _checks.as_symbol(k, "k")

@@ -105,13 +105,13 @@ def inverse_z(F, z, k):
     >>> import sympy as sp
     >>> z = sp.Symbol('z'); k = sp.Symbol('k', integer=True, nonnegative=True)
     >>> inverse_z(z / (z - sp.Rational(1, 2)), z, k)
-    2**(-k)
+    (1/2)**k
     >>> inverse_z(1 / (z - 1)**2, z, k)   # one-sample-delayed ramp, minus delta
-    k - 1 + KroneckerDelta(0, k)
+    k + KroneckerDelta(0, k) - 1
     >>> g, T = sp.symbols('g T', positive=True)
     >>> f = inverse_z(g*T / (z**2 - z + g*T), z, k)
     >>> [c for _, c in f.args]
-    [Eq(T, 1/(4*g)), 4*T*g < 1, True]
+    [Eq(T, 1/(4*g)), T*g < 1/4, True]
     """
     z = _checks.as_symbol(z, "z")
     k = _checks.as_symbol(k, "k")

@@ -165,9 +165,18 @@ def pole_coefficients(numerator, denominator: sp.Poly, lead, poles, roots, value
     the placeholder algebra of :func:`taylor_coefficients` otherwise.
     """
     pole = poles[roots[index].pole_index]
-    if pole.factor is not None:
+    if pole.factor is not None:  # algebraic root: work modulo its minimal polynomial
         reduced = algebraic_taylor_coefficients(numerator, denominator, pole, var)
-        return [tuple(tidy(part) for part in evaluate_reduced(c, pole)) for c in reduced]
+        return [evaluate_reduced(c, pole) for c in reduced]
+    if not pole.pair and pole.value.is_rational_function():
+        # a rational root: divide it out exactly, no placeholders or radicals
+        rest = sp.quo(denominator.as_expr(), (var - pole.value) ** pole.order, var)
+        g = numerator / rest
+        parts = []
+        for j in range(pole.order):
+            parts.append((tidy(g.subs(var, pole.value) / sp.factorial(j)), sp.Integer(0)))
+            g = sp.diff(g, var)
+        return parts
     parts = []
     for a in taylor_coefficients(numerator, lead, roots, index, var):
         if pole.pair:

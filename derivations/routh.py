@@ -34,7 +34,7 @@ def routh_array(poly, w, epsilon=sp.Symbol("epsilon", positive=True)):
     >>> import sympy as sp
     >>> w = sp.Symbol('w'); g, T = sp.symbols('g T', positive=True)
     >>> routh_array(T*g*w**2 + (2 - 2*T*g)*w + 2 + T*g, w)
-    [[T*g, T*g + 2], [2 - 2*T*g, 0], [T*g + 2, 0]]
+    [[T*g, T*g + 2], [-2*T*g + 2, 0], [T*g + 2, 0]]
     """
     a = _coefficients(poly, w)
     n = len(a) - 1
@@ -66,8 +66,8 @@ def hurwitz_matrix(poly, w):
     >>> w = sp.Symbol('w'); g, T = sp.symbols('g T', positive=True)
     >>> hurwitz_matrix(T*g*w**2 + (2 - 2*T*g)*w + 2 + T*g, w)
     Matrix([
-    [2 - 2*T*g,       0],
-    [      T*g, T*g + 2]])
+    [-2*T*g + 2,       0],
+    [       T*g, T*g + 2]])
     """
     a = _coefficients(poly, w)
     n = len(a) - 1
@@ -103,7 +103,7 @@ def routh_conditions(poly, w):
     >>> import sympy as sp
     >>> w = sp.Symbol('w'); x = sp.Symbol('x', positive=True)
     >>> routh_conditions(x*w**2 + (2 - 2*x)*w + 2 + x, w)
-    [True, 2 - 2*x > 0, True, -2*(x - 1) > 0, -2*(x - 1)*(x + 2) > 0]
+    [True, x < 1, True, -2*(x - 1) > 0, -2*(x - 1)*(x + 2) > 0]
     """
     a = _coefficients(poly, w)
     return [sp.simplify(c > 0) for c in a] + [d > 0 for d in hurwitz_minors(poly, w)]

@@ -21,7 +21,7 @@ def step_response(H, z, k, r=1):
     >>> import sympy as sp
     >>> z = sp.Symbol('z'); k = sp.Symbol('k', integer=True, nonnegative=True)
     >>> step_response(sp.Rational(1, 2) / (z - sp.Rational(1, 2)), z, k)
-    1 - 2**(-k)
+    1 - 1/2**k
     """
     z = _checks.as_symbol(z, "z")
     r = _checks.exact(r, "r")
