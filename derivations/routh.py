@@ -43,8 +43,7 @@ def routh_array(poly, w, epsilon=sp.Symbol("epsilon", positive=True)):
     for i in range(2, n + 1):
         above, top = rows[-1], rows[-2]
         if all(sp.simplify(x) == 0 for x in above):
-            degree = n - i + 1  # auxiliary polynomial from row `top`, degree n-i+2
-            aux_degree = degree + 1
+            aux_degree = n - i + 2  # the auxiliary polynomial is built from row `top`
             derivative = [sp.expand(c * (aux_degree - 2 * j)) for j, c in enumerate(top)]
             above = derivative[:width] + [0] * (width - len(derivative[:width]))
             rows[-1] = above

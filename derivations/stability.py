@@ -135,8 +135,8 @@ def _real_roots(expr: sp.Expr, x: sp.Symbol) -> list[sp.Expr]:
                     f"the stability boundary {factor} = 0 has no closed-form roots; "
                     f"use rational coefficients"
                 )
-            roots.extend(r for r in found if sp.im(sp.N(r, _DIGITS)) == 0 or
-                         abs(sp.im(sp.N(r, _DIGITS))) < 10 ** (10 - _DIGITS))
+            roots.extend(r for r in found
+                         if abs(sp.im(sp.N(r, _DIGITS))) < sp.Float(10) ** (10 - _DIGITS))
         else:
             roots.extend(f.real_roots())
     return roots
@@ -144,11 +144,8 @@ def _real_roots(expr: sp.Expr, x: sp.Symbol) -> list[sp.Expr]:
 
 def _stable_set_in_x(P: sp.Expr, z: sp.Symbol, x: sp.Symbol) -> sp.Set:
     def stable_at(value):
-        coeffs = sp.Poly(sp.expand(P.subs(x, value)), z).all_coeffs() if \
-            sp.expand(P.subs(x, value)).has(z) else [sp.expand(P.subs(x, value))]
-        if all(c == 0 for c in coeffs):
-            return False
-        return is_schur_stable(coeffs)
+        coeffs = sp.Poly(P.subs(x, value), z).all_coeffs()
+        return any(c != 0 for c in coeffs) and is_schur_stable(coeffs)
 
     candidates = {}
     for b in _boundary_polynomials(P, z, x):
