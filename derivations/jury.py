@@ -17,7 +17,7 @@ import sympy as sp
 
 from . import _checks
 
-__all__ = ["jury_table", "jury_conditions"]
+__all__ = ["jury_table", "jury_conditions", "next_jury_row"]
 
 
 def _descending(poly, z, name="poly"):
@@ -32,6 +32,20 @@ def _descending(poly, z, name="poly"):
             f"for the Jury test; declare its symbols positive"
         )
     return p, coeffs
+
+
+def next_jury_row(row: list) -> list:
+    """One Jury reduction: ``x_m x_{k+1} - x_0 x_{m-1-k}`` for k < m.
+
+    Plain arithmetic, so it serves SymPy expressions and ``Fraction`` alike.
+
+    Examples
+    --------
+    >>> next_jury_row([1, -1, 0, 0.25])
+    [-0.25, 1.0, -0.9375]
+    """
+    m = len(row) - 1
+    return [row[m] * row[k + 1] - row[0] * row[m - 1 - k] for k in range(m)]
 
 
 def jury_table(poly, z):
@@ -52,8 +66,7 @@ def jury_table(poly, z):
     _, row = _descending(poly, z)
     rows = [row]
     while len(row) > 3:
-        m = len(row) - 1
-        row = [sp.expand(row[m] * row[k + 1] - row[0] * row[m - 1 - k]) for k in range(m)]
+        row = [sp.expand(entry) for entry in next_jury_row(row)]
         rows.append(row)
     return rows
 

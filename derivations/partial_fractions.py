@@ -64,6 +64,16 @@ def placeholder_roots(poles: Sequence[Pole]):
     return roots, values
 
 
+def _taylor(g: sp.Expr, var: sp.Symbol, point: sp.Expr, order: int) -> list[sp.Expr]:
+    """``g^(j)(point) / j!`` for j < order (uncancelled)."""
+    coefficients = []
+    for j in range(order):
+        coefficients.append(g.subs(var, point) / sp.factorial(j))
+        if j + 1 < order:
+            g = sp.diff(g, var)
+    return coefficients
+
+
 def taylor_coefficients(numerator: sp.Expr, lead: sp.Expr, roots: Sequence[Root],
                         index: int, var: sp.Symbol) -> list[sp.Expr]:
     """Taylor coefficients ``g_0 .. g_{m-1}`` of ``(var - p)^m R(var)`` at ``p``.
@@ -84,13 +94,7 @@ def taylor_coefficients(numerator: sp.Expr, lead: sp.Expr, roots: Sequence[Root]
     for j, r in enumerate(roots):
         if j != index:
             rest *= (var - r.value) ** r.order
-    g = numerator / rest
-    coefficients = []
-    for j in range(m):
-        coefficients.append(sp.cancel(g.subs(var, p) / sp.factorial(j)))
-        if j + 1 < m:
-            g = sp.diff(g, var)
-    return coefficients
+    return [sp.cancel(c) for c in _taylor(numerator / rest, var, p, m)]
 
 
 def real_part(expr: sp.Expr) -> sp.Expr:
@@ -117,16 +121,12 @@ def algebraic_taylor_coefficients(numerator: sp.Expr, denominator: sp.Poly,
     fz = f.as_expr()
     rest = sp.quo(denominator.as_expr(), fz**m, var)
     local = sp.quo(fz, var - P, var)  # f(z)/(z - P), exact because f(P) = 0
-    g = numerator / (rest * local**m)
     modulus = sp.Poly(f.as_expr().subs(var, P), P)
     coefficients = []
-    for j in range(m):
-        num, den = sp.fraction(sp.cancel(g.subs(var, P) / sp.factorial(j)))
-        num = sp.Poly(num, P)
+    for c in _taylor(numerator / (rest * local**m), var, P, m):
+        num, den = sp.fraction(sp.cancel(c))
         inverse = sp.invert(sp.Poly(den, P), modulus)
-        coefficients.append((num * inverse).rem(modulus))
-        if j + 1 < m:
-            g = sp.diff(g, var)
+        coefficients.append((sp.Poly(num, P) * inverse).rem(modulus))
     return coefficients
 
 
@@ -171,12 +171,8 @@ def pole_coefficients(numerator, denominator: sp.Poly, lead, poles, roots, value
     if not pole.pair and pole.value.is_rational_function():
         # a rational root: divide it out exactly, no placeholders or radicals
         rest = sp.quo(denominator.as_expr(), (var - pole.value) ** pole.order, var)
-        g = numerator / rest
-        parts = []
-        for j in range(pole.order):
-            parts.append((tidy(g.subs(var, pole.value) / sp.factorial(j)), sp.Integer(0)))
-            g = sp.diff(g, var)
-        return parts
+        return [(tidy(c), sp.Integer(0))
+                for c in _taylor(numerator / rest, var, pole.value, pole.order)]
     parts = []
     for a in taylor_coefficients(numerator, lead, roots, index, var):
         if pole.pair:

@@ -24,6 +24,7 @@ import sympy as sp
 
 from . import _checks
 from .bilinear import bilinear
+from .jury import next_jury_row
 from .routh import hurwitz_matrix
 
 __all__ = ["stable_interval", "is_schur_stable"]
@@ -48,8 +49,7 @@ def _jury_fraction(coeffs: list[Fraction]) -> bool:
         return False
     row = coeffs
     while len(row) > 3:
-        m = len(row) - 1
-        row = [row[m] * row[k + 1] - row[0] * row[m - 1 - k] for k in range(m)]
+        row = next_jury_row(row)
         if not abs(row[-1]) > abs(row[0]):
             return False
     return True
