@@ -1,12 +1,20 @@
 # servo-z: the two commands of the README.
 #   make handouts   -- the main job: PDF handouts in build/handouts/ (sets up .venv on first use)
-#   make test       -- every test (sets up .venv on first use)
+#   make test       -- every test, lint included (sets up .venv on first use; what CI runs)
+# and, for developers:
+#   make check      -- the fast loop: lint + every test not marked slow (no notebooks, PDFs, site, wheel)
+#   make lint       -- ruff check + ruff format --check
+#   make format     -- ruff format + ruff check --fix
+#   make notebooks  -- re-execute the notebooks in place (refresh their stored outputs)
+#   make docs       -- the HTML site with the API reference in build/site/
+#   make bench      -- the benchmarks -> bench/RESULTS.md
 PYTHON ?= python3
 VENV   := .venv
 PY     := $(VENV)/bin/python
 STAMP  := $(VENV)/.installed
+PYTEST := $(PY) -m pytest -q -n 2 --dist loadscope
 
-.PHONY: handouts test notebooks bench clean
+.PHONY: handouts test check lint format notebooks docs bench clean
 
 # (Re)install when the pins or the package metadata change.
 $(STAMP): environment.txt pyproject.toml
@@ -20,13 +28,27 @@ $(STAMP): environment.txt pyproject.toml
 handouts: $(STAMP)
 	$(PY) tools/build_handouts.py
 
-test: $(STAMP)
-	$(PY) -m pytest -q -n 2 --dist loadscope
+test: lint
+	$(PYTEST)
+
+check: lint
+	SERVO_Z_EXAMPLES=10 $(PY) -m pytest -q -n 2 --dist load -m "not slow"
+
+lint: $(STAMP)
+	$(VENV)/bin/ruff check .
+	$(VENV)/bin/ruff format --check .
+
+format: $(STAMP)
+	$(VENV)/bin/ruff format .
+	$(VENV)/bin/ruff check --fix .
 
 # Re-execute every notebook in place (after a library change); nbval in
 # `make test` then compares the stored outputs with fresh runs.
 notebooks: $(STAMP)
 	$(PY) tools/run_notebooks.py
+
+docs: $(STAMP)
+	$(PY) tools/build_site.py
 
 # Benchmarks (never part of the tests): the core timings, then servo-z side by
 # side with lcapy, python-control, scipy and nbconvert -> bench/RESULTS.md.

@@ -74,7 +74,7 @@ def max_error(seq_fn, truth) -> float:
             return float("inf")
         err = abs(got - complex(sp.N(v, 30)))
         if not np.isfinite(err):
-            return float("inf")              # e.g. 0/0 at a repeated pole reached through symbols
+            return float("inf")  # e.g. 0/0 at a repeated pole reached through symbols
         worst = max(worst, err)
     return worst
 
@@ -85,6 +85,7 @@ def is_exact(expr) -> bool:
 
 # ---------------------------------------------------------------- 1. symbolic
 
+
 def lcapy_izt(F: sp.Expr):
     import lcapy  # noqa: PLC0415
 
@@ -93,7 +94,6 @@ def lcapy_izt(F: sp.Expr):
 
 
 def lcapy_sequence(result, subs):
-    n = sp.Symbol("n", integer=True)
     expr = result
     for sym in list(expr.free_symbols):
         if sym.name in {str(key) for key in subs}:
@@ -109,12 +109,36 @@ def servo_sequence(result, subs):
 
 SYMBOLIC_CASES = [
     # name, X(z) with symbols g, T, values used for the check
-    ("report loop, symbolic g, T", g * T / (z**2 - z + g * T) * z / (z - 1), {g: sp.Rational(1, 2), T: sp.Rational(1, 5)}),
-    ("report loop, gT = 1/10", sp.Rational(1, 10) / (z**2 - z + sp.Rational(1, 10)) * z / (z - 1), {}),
-    ("repeated pole gT = 1/4", sp.Rational(1, 4) / (z**2 - z + sp.Rational(1, 4)) * z / (z - 1), {}),
-    ("repeated pole via symbols, g = 1/(4T)", g * T / (z**2 - z + g * T) * z / (z - 1), {g: sp.Rational(5, 4), T: sp.Rational(1, 5)}),
-    ("two-sample delay, gT = 1/4 (cubic)", sp.Rational(1, 4) / (z**3 - z**2 + sp.Rational(1, 4)) * z / (z - 1), {}),
-    ("two-sample delay, symbolic g, T", g * T / (z**3 - z**2 + g * T) * z / (z - 1), {g: sp.Rational(1, 2), T: sp.Rational(1, 5)}),
+    (
+        "report loop, symbolic g, T",
+        g * T / (z**2 - z + g * T) * z / (z - 1),
+        {g: sp.Rational(1, 2), T: sp.Rational(1, 5)},
+    ),
+    (
+        "report loop, gT = 1/10",
+        sp.Rational(1, 10) / (z**2 - z + sp.Rational(1, 10)) * z / (z - 1),
+        {},
+    ),
+    (
+        "repeated pole gT = 1/4",
+        sp.Rational(1, 4) / (z**2 - z + sp.Rational(1, 4)) * z / (z - 1),
+        {},
+    ),
+    (
+        "repeated pole via symbols, g = 1/(4T)",
+        g * T / (z**2 - z + g * T) * z / (z - 1),
+        {g: sp.Rational(5, 4), T: sp.Rational(1, 5)},
+    ),
+    (
+        "two-sample delay, gT = 1/4 (cubic)",
+        sp.Rational(1, 4) / (z**3 - z**2 + sp.Rational(1, 4)) * z / (z - 1),
+        {},
+    ),
+    (
+        "two-sample delay, symbolic g, T",
+        g * T / (z**3 - z**2 + g * T) * z / (z - 1),
+        {g: sp.Rational(1, 2), T: sp.Rational(1, 5)},
+    ),
 ]
 
 
@@ -162,7 +186,9 @@ def _in_child(job):
         proc.kill()
         proc.join()
         return float("nan"), False, False, float("nan"), f"no result within {TIMEOUT} s"
-    return queue.get() if not queue.empty() else (float("nan"), False, False, float("nan"), "crashed")
+    return (
+        queue.get() if not queue.empty() else (float("nan"), False, False, float("nan"), "crashed")
+    )
 
 
 def bench_symbolic(quick: bool):
@@ -176,10 +202,14 @@ def bench_symbolic(quick: bool):
     for name, X, values in cases:
         truth = series(X.subs(values), 25)
         entry = {"case": name}
-        for tool, run, seq in (("servo-z", lambda: step_response(X * (z - 1) / z, z, k), servo_sequence),
-                               ("lcapy", lambda: lcapy_izt(X), lcapy_sequence)):
+        for tool, run, seq in (
+            ("servo-z", lambda: step_response(X * (z - 1) / z, z, k), servo_sequence),
+            ("lcapy", lambda: lcapy_izt(X), lcapy_sequence),
+        ):
+
             def check(result, seq=seq):
                 return max_error(seq(result, values), truth)
+
             entry[tool] = _measure(run, check, repeats)
             print(f"  {name}: {tool} {entry[tool][0]:.3g} s {entry[tool][4]}", flush=True)
         rows.append(entry)
@@ -198,14 +228,27 @@ def bench_symbolic(quick: bool):
 
     def zoh_error(result):
         zsym = next(sym for sym in result.free_symbols if sym.name == "z")
-        vals = {sym: values[key] for sym in result.free_symbols for key in values if sym.name == key.name}
+        vals = {
+            sym: values[key]
+            for sym in result.free_symbols
+            for key in values
+            if sym.name == key.name
+        }
         num, den = sp.fraction(sp.together(result.subs(vals)))
         num_c = np.array(sp.Poly(sp.expand(num), zsym).all_coeffs(), dtype=float)
         den_c = np.array(sp.Poly(sp.expand(den), zsym).all_coeffs(), dtype=float)
-        return float(max(np.max(np.abs(num_c / den_c[0] - ref_num)), np.max(np.abs(den_c / den_c[0] - ref_den))))
+        return float(
+            max(
+                np.max(np.abs(num_c / den_c[0] - ref_num)),
+                np.max(np.abs(den_c / den_c[0] - ref_den)),
+            )
+        )
 
     entry = {"case": "ZOH of K/(s(τs+1))"}
-    for tool, run in (("servo-z", lambda: zoh_discretize(K / (s * (tau * s + 1)), s, z, T)), ("lcapy", lcapy_zoh)):
+    for tool, run in (
+        ("servo-z", lambda: zoh_discretize(K / (s * (tau * s + 1)), s, z, T)),
+        ("lcapy", lcapy_zoh),
+    ):
         entry[tool] = _measure(run, zoh_error, repeats)
     rows.append(entry)
     return rows
@@ -220,6 +263,7 @@ def _c2d_reference():
 
 
 # ---------------------------------------------------------------- 2. numeric
+
 
 def bench_numeric(quick: bool):
     import control as ct  # noqa: PLC0415
@@ -239,9 +283,14 @@ def bench_numeric(quick: bool):
             sys_d = ct.tf([float(x)], [1, -1, float(x)], 1, name="loop")
             methods = {
                 "closed form (numpy)": lambda: f(kk.astype(float)),
-                "control.forced_response": lambda: ct.forced_response(sys_d, T=kk.astype(float), U=np.ones(n)).outputs,
-                "scipy.signal.dlsim": lambda: signal.dlsim((np.array([float(x)]), np.array([1.0, -1.0, float(x)]), 1),
-                                                           np.ones(n), t=kk.astype(float))[1].ravel(),
+                "control.forced_response": lambda: (
+                    ct.forced_response(sys_d, T=kk.astype(float), U=np.ones(n)).outputs
+                ),
+                "scipy.signal.dlsim": lambda: signal.dlsim(
+                    (np.array([float(x)]), np.array([1.0, -1.0, float(x)]), 1),
+                    np.ones(n),
+                    t=kk.astype(float),
+                )[1].ravel(),
             }
             for name, fn in methods.items():
                 times = []
@@ -249,12 +298,20 @@ def bench_numeric(quick: bool):
                     start = time.perf_counter()
                     y = fn()
                     times.append(time.perf_counter() - start)
-                rows.append({"gT": str(x), "n": n, "method": name, "seconds": statistics.median(times),
-                             "error": float(np.max(np.abs(np.asarray(y)[probe] - exact)))})
+                rows.append(
+                    {
+                        "gT": str(x),
+                        "n": n,
+                        "method": name,
+                        "seconds": statistics.median(times),
+                        "error": float(np.max(np.abs(np.asarray(y)[probe] - exact))),
+                    }
+                )
     return rows
 
 
 # ---------------------------------------------------------------- 3. stability map
+
 
 def bench_map(quick: bool):
     n = 200 if quick else 1000
@@ -274,15 +331,25 @@ def bench_map(quick: bool):
     sub = 100 if not quick else 40
     idx = np.linspace(0, n - 1, sub).astype(int)
     start = time.perf_counter()
-    per_point = np.array([[np.abs(np.roots([1, -1, G[i, j] * TT[i, j]])).max() < 1 for j in idx] for i in idx])
+    per_point = np.array(
+        [[np.abs(np.roots([1, -1, G[i, j] * TT[i, j]])).max() < 1 for j in idx] for i in idx]
+    )
     t_roots = (time.perf_counter() - start) * (n * n) / (sub * sub)
     disagree = int(np.sum(exact != numeric))
     sub_disagree = int(np.sum(exact[np.ix_(idx, idx)] != per_point))
-    return {"n": n, "exact": t_exact, "eig": t_eig, "roots_extrapolated": t_roots,
-            "disagree": disagree, "sub_disagree": sub_disagree, "points": n * n}
+    return {
+        "n": n,
+        "exact": t_exact,
+        "eig": t_eig,
+        "roots_extrapolated": t_roots,
+        "disagree": disagree,
+        "sub_disagree": sub_disagree,
+        "points": n * n,
+    }
 
 
 # ---------------------------------------------------------------- 4. handouts
+
 
 def _run(cmd, **kw):
     start = time.perf_counter()
@@ -304,26 +371,64 @@ def bench_handouts(quick: bool):
     out = {}
     with tempfile.TemporaryDirectory() as tmp:
         tmp = Path(tmp)
-        seconds, proc = _best_of(1 if quick else 2, [py, str(ROOT / "tools" / "build_handouts.py"), "--out", str(tmp / "full")], cwd=ROOT)
+        seconds, proc = _best_of(
+            1 if quick else 2,
+            [py, str(ROOT / "tools" / "build_handouts.py"), "--out", str(tmp / "full")],
+            cwd=ROOT,
+        )
         out["full build"] = seconds if proc.returncode == 0 else float("nan")
-        seconds, proc = _best_of(1 if quick else 3, [py, str(ROOT / "tools" / "build_handouts.py"), "--stored", "--out", str(tmp / "stored")], cwd=ROOT)
+        seconds, proc = _best_of(
+            1 if quick else 3,
+            [
+                py,
+                str(ROOT / "tools" / "build_handouts.py"),
+                "--stored",
+                "--out",
+                str(tmp / "stored"),
+            ],
+            cwd=ROOT,
+        )
         out["typeset only (--stored)"] = seconds if proc.returncode == 0 else float("nan")
         if shutil.which("xelatex") and not quick:
             import pypandoc  # noqa: PLC0415  (nbconvert needs pandoc on PATH: give it the wheel's)
 
-            env = dict(os.environ, PATH=str(Path(pypandoc.get_pandoc_path()).parent) + os.pathsep + os.environ["PATH"])
+            env = dict(
+                os.environ,
+                PATH=str(Path(pypandoc.get_pandoc_path()).parent) + os.pathsep + os.environ["PATH"],
+            )
             notebooks = [str(p) for p in run_notebooks.notebook_paths()]
-            seconds, proc = _best_of(2, [py, "-m", "jupyter", "nbconvert", "--to", "pdf", "--output-dir", str(tmp / "nbc"),
-                                         *notebooks], cwd=ROOT, env=env)
-            out["nbconvert --to pdf (xelatex, stored outputs)"] = seconds if proc.returncode == 0 else float("nan")
-            out["nbconvert error"] = "" if proc.returncode == 0 else proc.stderr.strip().splitlines()[-1][:120]
+            seconds, proc = _best_of(
+                2,
+                [
+                    py,
+                    "-m",
+                    "jupyter",
+                    "nbconvert",
+                    "--to",
+                    "pdf",
+                    "--output-dir",
+                    str(tmp / "nbc"),
+                    *notebooks,
+                ],
+                cwd=ROOT,
+                env=env,
+            )
+            out["nbconvert --to pdf (xelatex, stored outputs)"] = (
+                seconds if proc.returncode == 0 else float("nan")
+            )
+            out["nbconvert error"] = (
+                "" if proc.returncode == 0 else proc.stderr.strip().splitlines()[-1][:120]
+            )
             pdf = tmp / "nbc" / "02_stability.pdf"
             if pdf.exists():
                 import pypdf  # noqa: PLC0415
 
                 text = "".join(p.extract_text() for p in pypdf.PdfReader(pdf).pages)
                 out["nbconvert keeps Japanese"] = "安定判別" in text
-            ours = "".join(p.extract_text() for p in __import__("pypdf").PdfReader(tmp / "stored" / "02_stability.pdf").pages)
+            ours = "".join(
+                p.extract_text()
+                for p in __import__("pypdf").PdfReader(tmp / "stored" / "02_stability.pdf").pages
+            )
             out["servo-z keeps Japanese"] = "安定判別" in ours
         else:
             out["nbconvert --to pdf (xelatex, stored outputs)"] = None
@@ -356,16 +461,33 @@ def bench_handouts(quick: bool):
 
 # ---------------------------------------------------------------- report
 
+
 def versions() -> str:
-    names = ["sympy", "numpy", "scipy", "control", "lcapy", "matplotlib", "nbclient", "typst", "pypandoc-binary", "nbconvert"]
+    names = [
+        "sympy",
+        "numpy",
+        "scipy",
+        "control",
+        "lcapy",
+        "matplotlib",
+        "nbclient",
+        "typst",
+        "pypandoc-binary",
+        "nbconvert",
+    ]
     parts = []
     for name in names:
         try:
             parts.append(f"{name} {md.version(name)}")
         except md.PackageNotFoundError:
             parts.append(f"{name} (not installed)")
-    tex = subprocess.run(["xelatex", "--version"], capture_output=True, text=True).stdout.splitlines()[0] \
-        if shutil.which("xelatex") else "xelatex not installed"
+    tex = (
+        subprocess.run(
+            ["xelatex", "--version"], capture_output=True, text=True
+        ).stdout.splitlines()[0]
+        if shutil.which("xelatex")
+        else "xelatex not installed"
+    )
     return ", ".join(parts) + f"; {tex}"
 
 
@@ -376,23 +498,34 @@ def fmt_s(x) -> str:
 
 
 def ratio(a, b) -> str:
-    if a is None or b is None or any(isinstance(v, float) and (np.isnan(v) or v == 0) for v in (a, b)):
+    if (
+        a is None
+        or b is None
+        or any(isinstance(v, float) and (np.isnan(v) or v == 0) for v in (a, b))
+    ):
         return "—"
     return f"{a / b:.2g}×"
 
 
 def report(sym, num, smap, hand, total) -> str:
-    lines = ["# servo-z benchmarks", "",
-             f"Generated by `bench/bench_compare.py` on {dt.date.today().isoformat()} in {total:.0f} s.", "",
-             f"- machine: {platform.machine()}, {os.cpu_count()} cores, {platform.platform()}, Python {platform.python_version()}",
-             f"- versions: {versions()}",
-             "- symbolic times: median of 3 calls, each in a fresh process with a cleared SymPy cache; numeric: median of 3 (1 at 10^6); "
-             "ratios are peer time / servo-z time (> 1: servo-z is faster).", "",
-             "## 1. Symbolic: closed-form step response and ZOH, servo-z vs lcapy", "",
-             "Correct = the closed form reproduces the exact recursion (long division of X(z)) for k = 0…24 "
-             "to 1e-12 (evaluated to 30 digits) at the listed values (ZOH: the c2d coefficients to 1e-12). Exact = no floats in the result.", "",
-             "| case | servo-z | exact, correct | lcapy | exact, correct | lcapy / servo-z |",
-             "|---|---|---|---|---|---|"]
+    lines = [
+        "# servo-z benchmarks",
+        "",
+        f"Generated by `bench/bench_compare.py` on {dt.date.today().isoformat()} in {total:.0f} s.",
+        "",
+        f"- machine: {platform.machine()}, {os.cpu_count()} cores, {platform.platform()}, Python {platform.python_version()}",
+        f"- versions: {versions()}",
+        "- symbolic times: median of 3 calls, each in a fresh process with a cleared SymPy cache; numeric: median of 3 (1 at 10^6); "
+        "ratios are peer time / servo-z time (> 1: servo-z is faster).",
+        "",
+        "## 1. Symbolic: closed-form step response and ZOH, servo-z vs lcapy",
+        "",
+        "Correct = the closed form reproduces the exact recursion (long division of X(z)) for k = 0…24 "
+        "to 1e-12 (evaluated to 30 digits) at the listed values (ZOH: the c2d coefficients to 1e-12). Exact = no floats in the result.",
+        "",
+        "| case | servo-z | exact, correct | lcapy | exact, correct | lcapy / servo-z |",
+        "|---|---|---|---|---|---|",
+    ]
     for row in sym:
         a, b = row["servo-z"], row["lcapy"]
 
@@ -400,45 +533,84 @@ def report(sym, num, smap, hand, total) -> str:
             if e[4]:
                 return f"fails: {e[4]}"
             return f"{'yes' if e[1] else 'no'}, {'yes' if e[2] else 'NO (err ' + format(e[3], '.1e') + ')'}"
-        lines.append(f"| {row['case']} | {fmt_s(a[0])} | {flags(a)} | {fmt_s(b[0])} | {flags(b)} | {ratio(b[0], a[0])} |")
-    lines += ["", "## 2. Numeric: evaluating the step response", "",
-              "Max error at 200 probe samples against the closed form evaluated to 40 digits (mpmath). "
-              "gT = 0.99 is next to the stability boundary (pole modulus 0.995): slow decay, many significant samples.", "",
-              "| gT | samples | method | time | max error | time / closed form |", "|---|---|---|---|---|---|"]
+
+        lines.append(
+            f"| {row['case']} | {fmt_s(a[0])} | {flags(a)} | {fmt_s(b[0])} | {flags(b)} | {ratio(b[0], a[0])} |"
+        )
+    lines += [
+        "",
+        "## 2. Numeric: evaluating the step response",
+        "",
+        "Max error at 200 probe samples against the closed form evaluated to 40 digits (mpmath). "
+        "gT = 0.99 is next to the stability boundary (pole modulus 0.995): slow decay, many significant samples.",
+        "",
+        "| gT | samples | method | time | max error | time / closed form |",
+        "|---|---|---|---|---|---|",
+    ]
     base = {}
     for row in num:
         key = (row["gT"], row["n"])
         if row["method"].startswith("closed"):
             base[key] = row["seconds"]
-        lines.append(f"| {row['gT']} | {row['n']:.0e} | {row['method']} | {fmt_s(row['seconds'])} | {row['error']:.1e} | "
-                     f"{ratio(row['seconds'], base.get(key))} |")
-    lines += ["", f"## 3. Stability map, {smap['n']}×{smap['n']} (g, T) grid", "",
-              "| method | time | ratio to exact |", "|---|---|---|",
-              f"| exact interval from `stable_interval` (derive once, then vectorised) | {fmt_s(smap['exact'])} | 1× |",
-              f"| numeric roots, batched `numpy.linalg.eigvals` | {fmt_s(smap['eig'])} | {ratio(smap['eig'], smap['exact'])} |",
-              f"| `numpy.roots` per grid point (timed on 100×100, scaled) | {fmt_s(smap['roots_extrapolated'])} | "
-              f"{ratio(smap['roots_extrapolated'], smap['exact'])} |", "",
-              f"Disagreements: {smap['disagree']} of {smap['points']} points (batched eigvals), "
-              f"{smap['sub_disagree']} on the per-point subgrid — at the boundary g = 1/T, within rounding.", "",
-              "## 4. Handouts", "", "| build | time | ratio to servo-z full build |", "|---|---|---|"]
+        lines.append(
+            f"| {row['gT']} | {row['n']:.0e} | {row['method']} | {fmt_s(row['seconds'])} | {row['error']:.1e} | "
+            f"{ratio(row['seconds'], base.get(key))} |"
+        )
+    lines += [
+        "",
+        f"## 3. Stability map, {smap['n']}×{smap['n']} (g, T) grid",
+        "",
+        "| method | time | ratio to exact |",
+        "|---|---|---|",
+        f"| exact interval from `stable_interval` (derive once, then vectorised) | {fmt_s(smap['exact'])} | 1× |",
+        f"| numeric roots, batched `numpy.linalg.eigvals` | {fmt_s(smap['eig'])} | {ratio(smap['eig'], smap['exact'])} |",
+        f"| `numpy.roots` per grid point (timed on 100×100, scaled) | {fmt_s(smap['roots_extrapolated'])} | "
+        f"{ratio(smap['roots_extrapolated'], smap['exact'])} |",
+        "",
+        f"Disagreements: {smap['disagree']} of {smap['points']} points (batched eigvals), "
+        f"{smap['sub_disagree']} on the per-point subgrid — at the boundary g = 1/T, within rounding.",
+        "",
+        "## 4. Handouts",
+        "",
+        "| build | time | ratio to servo-z full build |",
+        "|---|---|---|",
+    ]
     full = hand.get("full build")
-    for key in ("full build", "typeset only (--stored)", "nbconvert --to pdf (xelatex, stored outputs)"):
+    for key in (
+        "full build",
+        "typeset only (--stored)",
+        "nbconvert --to pdf (xelatex, stored outputs)",
+    ):
         value = hand.get(key)
         if value is None:
-            lines.append(f"| {key} | skipped: {hand.get('nbconvert skipped', 'xelatex not installed')} | — |")
+            lines.append(
+                f"| {key} | skipped: {hand.get('nbconvert skipped', 'xelatex not installed')} | — |"
+            )
         else:
             lines.append(f"| {key} | {fmt_s(value)} | {ratio(value, full)} |")
-    nbc, typeset = hand.get("nbconvert --to pdf (xelatex, stored outputs)"), hand.get("typeset only (--stored)")
+    nbc, typeset = (
+        hand.get("nbconvert --to pdf (xelatex, stored outputs)"),
+        hand.get("typeset only (--stored)"),
+    )
     if nbc and typeset:
-        lines.append(f"\nOn the same stored outputs, nbconvert → xelatex takes {ratio(nbc, typeset)} "
-                     "as long as servo-z's pandoc → typest typesetting.".replace("typest", "typst"))
+        lines.append(
+            f"\nOn the same stored outputs, nbconvert → xelatex takes {ratio(nbc, typeset)} "
+            "as long as servo-z's pandoc → typest typesetting.".replace("typest", "typst")
+        )
     if hand.get("nbconvert error"):
         lines.append(f"\nnbconvert failed: `{hand['nbconvert error']}`")
     if "nbconvert keeps Japanese" in hand:
-        lines.append(f"\nJapanese text in the PDF text layer: servo-z {'yes' if hand['servo-z keeps Japanese'] else 'no'}, "
-                     f"nbconvert {'yes' if hand['nbconvert keeps Japanese'] else 'no'}.")
-    lines += ["", "Notebook execution against the floor (a fresh kernel running only the notebook's import cell):", "",
-              "| notebook | full | floor (imports) | full / floor |", "|---|---|---|---|"]
+        lines.append(
+            f"\nJapanese text in the PDF text layer: servo-z {'yes' if hand['servo-z keeps Japanese'] else 'no'}, "
+            f"nbconvert {'yes' if hand['nbconvert keeps Japanese'] else 'no'}."
+        )
+    lines += [
+        "",
+        "Notebook execution against the floor (a fresh kernel running only the notebook's import cell):",
+        "",
+        "| notebook | full | floor (imports) | full / floor |",
+        "|---|---|---|---|",
+    ]
     for name, full_t, floor_t in hand["execution"]:
         lines.append(f"| {name} | {fmt_s(full_t)} | {fmt_s(floor_t)} | {ratio(full_t, floor_t)} |")
     return "\n".join(lines) + "\n"

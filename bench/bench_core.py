@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import platform
 import statistics
+import subprocess
 import sys
 import time
 
@@ -61,18 +62,59 @@ CASES = [
     ("stable_interval", lambda: stable_interval(CHI, z, g), 0.5),
     ("inverse_z (impulse)", lambda: inverse_z(H, z, k), 0.5),
     ("step_response (all regimes)", lambda: step_response(H, z, k), 0.5),
-    ("step_response, d=2, gT=1/4 (cubic)",
-     lambda: step_response(sp.Rational(1, 4) / (z**3 - z**2 + sp.Rational(1, 4)), z, k), 1.0),
+    (
+        "step_response, d=2, gT=1/4 (cubic)",
+        lambda: step_response(sp.Rational(1, 4) / (z**3 - z**2 + sp.Rational(1, 4)), z, k),
+        1.0,
+    ),
     ("stable_interval, d=10", lambda: stable_interval(z**10 * (z - 1) + g * T, z, g), None),
-    ("zoh_discretize K/(s(tau s+1)) symbolic",
-     lambda: zoh_discretize(sp.Symbol("K", positive=True) / (s * (sp.Symbol("tau", positive=True) * s + 1)),
-                            s, z, T), None),
+    (
+        "zoh_discretize K/(s(tau s+1)) symbolic",
+        lambda: zoh_discretize(
+            sp.Symbol("K", positive=True) / (s * (sp.Symbol("tau", positive=True) * s + 1)), s, z, T
+        ),
+        None,
+    ),
 ]
 
 
+IMPORT_TARGET = 0.35  # seconds, issue 10
+HEAVY = ("scipy", "matplotlib", "control")
+
+
+def import_time(repeats: int = 7) -> tuple[float, list[str]]:
+    """Median wall time of ``import derivations`` in a fresh interpreter, and heavy modules loaded.
+
+    Measured inside the child (perf_counter around the import), so the
+    interpreter's own start-up is not counted.
+    """
+    code = (
+        "import sys, time; t = time.perf_counter(); import derivations; "
+        "dt = time.perf_counter() - t; "
+        f"print(dt, *[m for m in {HEAVY!r} if m in sys.modules])"
+    )
+    times, heavy = [], set()
+    for _ in range(repeats):
+        out = subprocess.run(
+            [sys.executable, "-c", code], capture_output=True, text=True, check=True
+        )
+        first, *loaded = out.stdout.split()
+        times.append(float(first))
+        heavy.update(loaded)
+    return statistics.median(times), sorted(heavy)
+
+
 def main() -> int:
-    print(f"servo-z core benchmark  python {platform.python_version()}  sympy {sp.__version__}  "
-          f"{platform.machine()}")
+    seconds, heavy = import_time()
+    flag = "ok" if seconds <= IMPORT_TARGET and not heavy else "SLOW"
+    print(
+        f"{'import derivations':45s} {seconds:10.3f} {IMPORT_TARGET:8.2f} {flag}"
+        f"  (loads {', '.join(heavy) if heavy else 'none of scipy, matplotlib, control'})"
+    )
+    print(
+        f"servo-z core benchmark  python {platform.python_version()}  sympy {sp.__version__}  "
+        f"{platform.machine()}"
+    )
     print(f"{'case':45s} {'median [s]':>10s} {'target':>8s}")
     late = 0
     for name, fn, target in CASES:

@@ -1,42 +1,91 @@
 """servo-z derivations: exact symbolic results for sampled-data control.
 
-The public API, all importable from ``derivations``:
+The package has three layers, each a folder:
 
-* :func:`zoh_discretize` -- ZOH pulse transfer function of a proper G(s);
-* :func:`closed_loop`, :func:`characteristic_polynomial`,
-  :func:`difference_equation` -- unity negative feedback in z;
-* :func:`jury_conditions`, :func:`jury_table` -- the Jury test;
-* :func:`bilinear` -- w-plane polynomial (standard and the report's map);
-* :func:`routh_array`, :func:`hurwitz_matrix`, :func:`hurwitz_minors`,
-  :func:`routh_conditions` -- Routh--Hurwitz in w;
-* :func:`stable_interval`, :func:`is_schur_stable` -- exact stable set;
-* :func:`inverse_z`, :func:`step_response` -- exact sequences in real form;
-* :func:`step_metrics` -- rise/settling time, overshoot of sampled data;
-* :mod:`derivations.delay` -- the report's loop with d samples of delay;
-* :func:`load_run`, :func:`bundled_runs` -- the measured runs (tables 2-7);
-* :class:`ServoModel`, :func:`simulate`, :func:`simulate_run` -- the hardware
-  loop (scaling, saturation, quantisation) and its recursion;
-* :func:`identify` -- that model identified from runs by least squares;
-* :func:`recompute_table8` -- the report's Table 8 against its data;
-* :func:`predicted_limit_cycle` -- the saturated oscillation above the bound;
-* :func:`derivations.figures.run_figure` -- the report's missing figures
-  (imported on demand: it loads matplotlib).
+* **the symbolic core** (this folder's public modules): :func:`zoh_discretize`
+  (ZOH pulse transfer function of a proper G(s)); :func:`closed_loop`,
+  :func:`characteristic_polynomial`, :func:`difference_equation` (unity
+  feedback in z); :func:`jury_conditions`, :func:`jury_table` (the Jury
+  test); :func:`bilinear` (w-plane polynomial); :func:`routh_array`,
+  :func:`hurwitz_matrix`, :func:`hurwitz_minors`, :func:`hurwitz_conditions`
+  (Routh--Hurwitz in w); :func:`stable_interval`, :func:`is_schur_stable`
+  (the exact stable set); :func:`inverse_z`, :func:`step_response` (exact
+  sequences in real form); :func:`step_metrics` (rise and settling time,
+  overshoot of sampled data); :mod:`derivations.delay` (the report's loop
+  with d samples of delay) and :mod:`derivations.ideal_loop` (numerics of
+  that ideal loop against gT).  Modules whose names start with ``_`` are
+  internals.
+* **the lab** (:mod:`derivations.lab`): the measured runs and their file
+  format (:func:`load_run`, :func:`bundled_runs`), the hardware model
+  (:class:`ServoModel`, :func:`simulate`, :func:`simulate_run`), its
+  identification (:func:`identify`), Table 8 (:func:`recompute_table8`),
+  the limit cycle (:func:`predicted_limit_cycle`) and the ``servo-z-analyse``
+  command.  These names load on first use, so ``import derivations`` loads
+  neither scipy nor matplotlib.
+* **presentation** (:mod:`derivations.presentation`): figures and notebook
+  helpers (matplotlib, imported on demand).
+
+Every name in ``__all__`` can be imported from ``derivations`` directly.
 """
+
+from importlib import import_module as _import_module
 
 from .bilinear import bilinear
 from .closed_loop import characteristic_polynomial, closed_loop, difference_equation
-from .identification import Estimate, Identification, identify
 from .inverse_z import inverse_z
 from .jury import jury_conditions, jury_table
-from .limit_cycle import predicted_limit_cycle
-from .metrics import DID_NOT_RISE, DID_NOT_SETTLE, StepMetrics, step_metrics
-from .runs import Run, RunFormatError, bundled_runs, load_run
-from .servo_model import ServoModel, SimulatedRun, simulate, simulate_run
-from .routh import hurwitz_matrix, hurwitz_minors, routh_array, routh_conditions
+from .routh import hurwitz_conditions, hurwitz_matrix, hurwitz_minors, routh_array
 from .stability import is_schur_stable, stable_interval
 from .step import step_response
-from .table8 import recompute_table8
 from .zoh import zoh_discretize
+
+#: public names that load their module on first use: name -> module
+_LAZY = {
+    "DID_NOT_RISE": ".metrics",
+    "DID_NOT_SETTLE": ".metrics",
+    "StepMetrics": ".metrics",
+    "step_metrics": ".metrics",
+    "Estimate": ".lab.identification",
+    "Identification": ".lab.identification",
+    "identify": ".lab.identification",
+    "predicted_limit_cycle": ".lab.limit_cycle",
+    "Run": ".lab.runs",
+    "RunFormatError": ".lab.runs",
+    "bundled_runs": ".lab.runs",
+    "load_run": ".lab.runs",
+    "ServoModel": ".lab.servo_model",
+    "SimulatedRun": ".lab.servo_model",
+    "simulate": ".lab.servo_model",
+    "simulate_run": ".lab.servo_model",
+    "recompute_table8": ".lab.table8",
+}
+
+
+def _version() -> str:
+    """The installed distribution's version (single source: pyproject.toml)."""
+    from importlib.metadata import PackageNotFoundError, version  # noqa: PLC0415
+
+    try:
+        return version("servo-z")
+    except PackageNotFoundError:  # pragma: no cover  (a source tree that is not installed)
+        return "0+unknown"
+
+
+def __getattr__(name):
+    if name == "__version__":
+        globals()[name] = value = _version()
+        return value
+    module = _LAZY.get(name)
+    if module is None:
+        raise AttributeError(f"module 'derivations' has no attribute {name!r}")
+    value = getattr(_import_module(module, __name__), name)
+    globals()[name] = value
+    return value
+
+
+def __dir__():
+    return sorted(set(globals()) | set(_LAZY))
+
 
 __all__ = [
     "DID_NOT_RISE",
@@ -53,6 +102,7 @@ __all__ = [
     "characteristic_polynomial",
     "closed_loop",
     "difference_equation",
+    "hurwitz_conditions",
     "hurwitz_matrix",
     "hurwitz_minors",
     "identify",
@@ -64,7 +114,6 @@ __all__ = [
     "predicted_limit_cycle",
     "recompute_table8",
     "routh_array",
-    "routh_conditions",
     "simulate",
     "simulate_run",
     "stable_interval",

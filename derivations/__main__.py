@@ -44,7 +44,7 @@ def main() -> int:
     rows.append(("(5)  stable gains", stable_interval(chi, z, g)))
     for d in range(4):
         rows.append((f"     delay d = {d}: stable gains", stable_gain_interval(d, z, g, T)))
-        rows.append((f"     closed form 2 sin(pi/(2(2d+1)))/T", gain_bound_closed_form(d, T)))
+        rows.append(("     closed form 2 sin(pi/(2(2d+1)))/T", gain_bound_closed_form(d, T)))
     rows.append(("(10) step response theta(k)/r", step_response(closed_loop(g, delayed, z), z, k)))
     for label, value in rows:
         print(f"{label}:\n    {value}")

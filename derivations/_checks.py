@@ -41,9 +41,7 @@ def as_expr(value, name: str) -> sp.Expr:
                 f"{type(value).__name__}: {value!r}"
             ) from exc
     if not isinstance(expr, sp.Expr):
-        raise TypeError(
-            f"{name} must be a SymPy expression, got {type(expr).__name__}: {expr}"
-        )
+        raise TypeError(f"{name} must be a SymPy expression, got {type(expr).__name__}: {expr}")
     check_finite(expr, name)
     return expr
 
@@ -97,9 +95,7 @@ def check_delay(delay, name: str = "delay") -> int:
         )
     delay = int(delay)
     if delay < 0:
-        raise ValueError(
-            f"{name} must be a non-negative integer number of samples, got {delay}"
-        )
+        raise ValueError(f"{name} must be a non-negative integer number of samples, got {delay}")
     return delay
 
 
@@ -133,7 +129,9 @@ def as_polynomial(expr, var: sp.Symbol, name: str = "poly", *, min_degree: int =
         raise ValueError(f"{name} = {expr} is not a polynomial in {var}")
     poly = sp.Poly(expr, var)
     if poly.degree() < min_degree:
-        raise ValueError(f"{name} = {expr} has degree {poly.degree()} in {var}; need >= {min_degree}")
+        raise ValueError(
+            f"{name} = {expr} has degree {poly.degree()} in {var}; need >= {min_degree}"
+        )
     return poly
 
 

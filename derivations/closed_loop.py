@@ -40,7 +40,7 @@ def characteristic_polynomial(C, G, z):
     z, num, den = _loop_parts(C, G, z)
     poly = sp.Poly(den.as_expr() + num.as_expr(), z)
     if poly.degree() < 1:
-        raise ValueError(f"the loop C*G = {C*G} gives a constant characteristic polynomial")
+        raise ValueError(f"the loop C*G = {C * G} gives a constant characteristic polynomial")
     return sp.expand(poly.as_expr() / poly.LC())
 
 

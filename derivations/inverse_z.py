@@ -9,7 +9,7 @@ proper ``F``) is the finite term ``B * delta(k - j + 1)``.  Complex-conjugate
 pairs ``p = rho e^{i phi}`` are combined into
 ``2 binomial(k, j-1) rho^(k-j+1) (Re A cos((k-j+1)phi) - Im A sin((k-j+1)phi))``.
 When the pole structure depends on symbols the result is a ``Piecewise``
-over every regime (:mod:`derivations.regimes`).
+over every regime (:mod:`derivations._regimes`).
 """
 
 from __future__ import annotations
@@ -17,8 +17,8 @@ from __future__ import annotations
 import sympy as sp
 
 from . import _checks
-from .partial_fractions import placeholder_roots, pole_coefficients, tidy
-from .regimes import by_pole_structure
+from ._laurent import placeholder_roots, pole_coefficients, tidy
+from ._regimes import by_pole_structure
 
 __all__ = ["inverse_z"]
 
@@ -46,8 +46,9 @@ def _sequence(args, lead, poles, z: sp.Symbol, k: sp.Symbol) -> sp.Expr:
         if root.conjugate:
             continue  # folded into its partner's real form
         pole = poles[root.pole_index]
-        taylor = pole_coefficients(args[0], sp.Poly(args[1], z), lead, poles, roots, values,
-                                   index, z, tidy)
+        taylor = pole_coefficients(
+            args[0], sp.Poly(args[1], z), lead, poles, roots, values, index, z, tidy
+        )
         m = root.order
         for j in range(1, m + 1):
             re_a, im_a = taylor[m - j]  # coefficient of 1/(z - p)^j in F(z)/z
@@ -58,7 +59,9 @@ def _sequence(args, lead, poles, z: sp.Symbol, k: sp.Symbol) -> sp.Expr:
                 rho = sp.sqrt(pole.re**2 + pole.im**2)
                 phi = _angle(pole.re, pole.im)
                 terms.append(
-                    2 * _binomial_poly(k, j - 1) * rho**shift
+                    2
+                    * _binomial_poly(k, j - 1)
+                    * rho**shift
                     * (re_a * sp.cos(phi * shift) - im_a * sp.sin(phi * shift))
                 )
             else:
@@ -124,7 +127,8 @@ def inverse_z(F, z, k):
             f"degree {den.degree()} in {z}): it is not the z-transform of a causal sequence"
         )
     (numerator, denominator), restore = _checks.real_symbols(
-        [num.as_expr(), sp.expand(den.as_expr() * z)], exclude={z})
+        [num.as_expr(), sp.expand(den.as_expr() * z)], exclude={z}
+    )
     result = by_pole_structure(
         lambda args, lead, poles: _sequence(args, lead, poles, z, k),
         [numerator, denominator],

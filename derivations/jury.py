@@ -109,6 +109,9 @@ def jury_conditions(poly, z):
         sp.StrictGreaterThan(sp.factor((-1) ** n * P.eval(-1)), 0, evaluate=False),
     ]
     for row in jury_table(p.as_expr(), z)[1:]:
-        conditions.append(sp.StrictGreaterThan(sp.Abs(sp.factor(row[-1])),
-                                               sp.Abs(sp.factor(row[0])), evaluate=False))
+        conditions.append(
+            sp.StrictGreaterThan(
+                sp.Abs(sp.factor(row[-1])), sp.Abs(sp.factor(row[0])), evaluate=False
+            )
+        )
     return conditions

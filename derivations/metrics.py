@@ -28,7 +28,14 @@ from dataclasses import asdict, dataclass
 
 import numpy as np
 
-__all__ = ["StepMetrics", "step_metrics", "format_time", "DID_NOT_SETTLE", "DID_NOT_RISE", "Verdict"]
+__all__ = [
+    "StepMetrics",
+    "step_metrics",
+    "format_time",
+    "DID_NOT_SETTLE",
+    "DID_NOT_RISE",
+    "Verdict",
+]
 
 
 class Verdict(str):
@@ -42,7 +49,9 @@ class Verdict(str):
         return str(self)
 
 
+#: The settling time of a response whose last sample is outside the band.
 DID_NOT_SETTLE = Verdict("did not settle")
+#: The rise time of a response that never reaches 90 % of the step.
 DID_NOT_RISE = Verdict("did not reach 90 %")
 
 
@@ -72,14 +81,18 @@ def _validate(t, y, r, band):
     t = np.asarray(t, dtype=float)
     y = np.asarray(y, dtype=float)
     if t.ndim != 1 or y.ndim != 1 or len(t) != len(y):
-        raise ValueError(f"t and y must be 1-D arrays of equal length, got shapes {t.shape} and {y.shape}")
+        raise ValueError(
+            f"t and y must be 1-D arrays of equal length, got shapes {t.shape} and {y.shape}"
+        )
     if len(t) < 2:
         raise ValueError("need at least two samples")
     if not (np.all(np.isfinite(t)) and np.all(np.isfinite(y))):
         raise ValueError("t and y must be finite (no nan or inf)")
     if np.any(np.diff(t) <= 0):
         i = int(np.nonzero(np.diff(t) <= 0)[0][0])
-        raise ValueError(f"t must be strictly increasing (t[{i}] = {t[i]}, t[{i + 1}] = {t[i + 1]})")
+        raise ValueError(
+            f"t must be strictly increasing (t[{i}] = {t[i]}, t[{i + 1}] = {t[i + 1]})"
+        )
     if not (isinstance(r, (int, float, np.floating, np.integer)) and math.isfinite(r)):
         raise ValueError(f"reference r must be a finite number, got {r!r}")
     if not (0 < band < 1):
@@ -153,8 +166,9 @@ def step_metrics(t, y, r, band=0.05, *, final=None, convention="servo-z") -> Ste
     peak_index = int(np.argmax(direction * y))
     peak = float(y[peak_index])
     overshoot = max(0.0, (peak - y_f) / step) * 100.0
-    return StepMetrics(rise, settling, overshoot, peak, float(t[peak_index]), error, y_f, band,
-                       convention)
+    return StepMetrics(
+        rise, settling, overshoot, peak, float(t[peak_index]), error, y_f, band, convention
+    )
 
 
 def _python_control(t, y, r, band, final):
@@ -172,11 +186,22 @@ def _python_control(t, y, r, band, final):
     overshoot = float(abs(100.0 * dy / y_f)) if dy > 0 else 0.0
     peak_index = int(np.abs(y).argmax())
     error = float(r - y[-1]) if settle_index < len(t) else DID_NOT_SETTLE
-    return StepMetrics(rise, settling, overshoot, float(abs(y[peak_index])), float(t[peak_index]),
-                       error, y_f, band, "python-control")
+    return StepMetrics(
+        rise,
+        settling,
+        overshoot,
+        float(abs(y[peak_index])),
+        float(t[peak_index]),
+        error,
+        y_f,
+        band,
+        "python-control",
+    )
 
 
-def format_time(value, resolution: float | None = None, digits: int = 6, missing: str | None = None) -> str:
+def format_time(
+    value, resolution: float | None = None, digits: int = 6, missing: str | None = None
+) -> str:
     """A metric's time as text, e.g. for tables.
 
     A :class:`Verdict` prints as itself (or as ``missing`` if given).  A rise

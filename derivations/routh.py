@@ -13,7 +13,7 @@ import sympy as sp
 
 from . import _checks
 
-__all__ = ["routh_array", "hurwitz_matrix", "hurwitz_minors", "routh_conditions"]
+__all__ = ["routh_array", "hurwitz_matrix", "hurwitz_minors", "hurwitz_conditions"]
 
 
 def _coefficients(poly, w):
@@ -50,8 +50,10 @@ def routh_array(poly, w, epsilon=sp.Symbol("epsilon", positive=True)):
         if sp.simplify(above[0]) == 0:
             above = [epsilon] + above[1:]
             rows[-1] = above
-        new = [sp.cancel((above[0] * top[j + 1] - top[0] * above[j + 1]) / above[0])
-               for j in range(width - 1)] + [0]
+        new = [
+            sp.cancel((above[0] * top[j + 1] - top[0] * above[j + 1]) / above[0])
+            for j in range(width - 1)
+        ] + [0]
         rows.append(new)
     return rows[: n + 1]
 
@@ -91,7 +93,7 @@ def hurwitz_minors(poly, w):
     return [sp.factor(H[:i, :i].det(method="bareiss")) for i in range(1, H.rows + 1)]
 
 
-def routh_conditions(poly, w):
+def hurwitz_conditions(poly, w):
     """Hurwitz conditions as relationals: every coefficient and minor positive.
 
     Assumes the leading coefficient is positive (it is included as a
@@ -101,7 +103,7 @@ def routh_conditions(poly, w):
     --------
     >>> import sympy as sp
     >>> w = sp.Symbol('w'); x = sp.Symbol('x', positive=True)
-    >>> routh_conditions(x*w**2 + (2 - 2*x)*w + 2 + x, w)
+    >>> hurwitz_conditions(x*w**2 + (2 - 2*x)*w + 2 + x, w)
     [True, x < 1, True, -2*(x - 1) > 0, -2*(x - 1)*(x + 2) > 0]
     """
     a = _coefficients(poly, w)

@@ -67,8 +67,9 @@ def is_schur_stable(coefficients) -> bool:
     >>> is_schur_stable([1, -1, sp.Rational(1, 2)]), is_schur_stable([1, -1, 1])
     (True, False)
     """
-    coefficients = [sp.nsimplify(c) if isinstance(c, float) else sp.sympify(c)
-                    for c in coefficients]
+    coefficients = [
+        sp.nsimplify(c) if isinstance(c, float) else sp.sympify(c) for c in coefficients
+    ]
     if all(c.is_Rational for c in coefficients):
         return _jury_fraction([Fraction(int(c.p), int(c.q)) for c in coefficients])
     with mpmath.workdps(_DIGITS):
@@ -135,8 +136,9 @@ def _real_roots(expr: sp.Expr, x: sp.Symbol) -> list[sp.Expr]:
                     f"the stability boundary {factor} = 0 has no closed-form roots; "
                     f"use rational coefficients"
                 )
-            roots.extend(r for r in found
-                         if abs(sp.im(sp.N(r, _DIGITS))) < sp.Float(10) ** (10 - _DIGITS))
+            roots.extend(
+                r for r in found if abs(sp.im(sp.N(r, _DIGITS))) < sp.Float(10) ** (10 - _DIGITS)
+            )
         else:
             roots.extend(f.real_roots())
     return roots
@@ -167,11 +169,14 @@ def _stable_set_in_x(P: sp.Expr, z: sp.Symbol, x: sp.Symbol) -> sp.Set:
         elif hi is None:
             sample = sp.ceiling(lo_key) + 1
         else:
-            sample = sp.nsimplify((lo_key + hi_key) / 2, rational=True, tolerance=(hi_key - lo_key) / 8)
+            sample = sp.nsimplify(
+                (lo_key + hi_key) / 2, rational=True, tolerance=(hi_key - lo_key) / 8
+            )
         if stable_at(sample):
-            pieces.append(sp.Interval.open(lo if lo is not None else -sp.oo,
-                                           hi if hi is not None else sp.oo))
-    for key, value in merged:
+            pieces.append(
+                sp.Interval.open(lo if lo is not None else -sp.oo, hi if hi is not None else sp.oo)
+            )
+    for _, value in merged:
         if stable_at(value):
             pieces.append(sp.FiniteSet(value))
     return sp.Union(*pieces) if pieces else sp.S.EmptySet

@@ -16,8 +16,8 @@ from __future__ import annotations
 import sympy as sp
 
 from . import _checks
-from .partial_fractions import placeholder_roots, pole_coefficients, tidy
-from .regimes import by_pole_structure
+from ._laurent import placeholder_roots, pole_coefficients, tidy
+from ._regimes import by_pole_structure
 
 __all__ = ["zoh_discretize"]
 
@@ -60,8 +60,9 @@ def _split_delay(G: sp.Expr, s: sp.Symbol, T: sp.Expr) -> tuple[sp.Expr, int]:
     return rational, samples
 
 
-def _pair_contribution(numerator: sp.Expr, m: int, A: sp.Symbol, z: sp.Symbol,
-                       u: sp.Expr, v: sp.Expr, T: sp.Expr) -> tuple[sp.Expr, sp.Expr]:
+def _pair_contribution(
+    numerator: sp.Expr, m: int, A: sp.Symbol, z: sp.Symbol, u: sp.Expr, v: sp.Expr, T: sp.Expr
+) -> tuple[sp.Expr, sp.Expr]:
     """Real numerator and denominator of R_p + conj(R_p) for p = u + i v.
 
     ``numerator`` is ``Np(z)`` of ``R_p = Np / (z - A)^m``, in the real
@@ -88,19 +89,20 @@ def _zoh_strictly_proper(args, lead, poles, s, z, T):
             continue
         pole = poles[root.pole_index]
         m = root.order
-        g = pole_coefficients(numerator, sp.Poly(denominator, s), lead, poles, roots, values,
-                              index, s, tidy)
+        g = pole_coefficients(
+            numerator, sp.Poly(denominator, s), lead, poles, roots, values, index, s, tidy
+        )
         kernels = _hold_kernels(A, z, T, m)
         if pole.pair:
-            num = z * sp.Add(*((g[j][0] + sp.I * g[j][1]) * kernels[m - 1 - j] * (z - A) ** j
-                               for j in range(m)))
+            num = z * sp.Add(
+                *((g[j][0] + sp.I * g[j][1]) * kernels[m - 1 - j] * (z - A) ** j for j in range(m))
+            )
             pieces.append(_pair_contribution(num, m, A, z, pole.re, pole.im, T))
         else:
             a = sp.exp(pole.value * T)
             num = z * sp.Add(*(g[j][0] * kernels[m - 1 - j] * (z - A) ** j for j in range(m)))
             pieces.append((sp.expand(num.subs(A, a)), (z - a) ** m))
-    total_num = sp.Add(*(n * sp.Mul(*(d for _, d in pieces if d is not den))
-                         for n, den in pieces))
+    total_num = sp.Add(*(n * sp.Mul(*(d for _, d in pieces if d is not den)) for n, den in pieces))
     # multiply by (z - 1)/z: z divides every piece, and (z - 1)^m is one of them
     total_num = sp.expand(sp.cancel(total_num / z))
     factors = []
@@ -118,8 +120,9 @@ def _tidy_coefficient(c: sp.Expr) -> sp.Expr:
     return sp.factor(c) if c.free_symbols else c
 
 
-def _assemble(num: sp.Expr, den_factors: list[sp.Expr], feedthrough: sp.Expr,
-              delay: int, z: sp.Symbol) -> sp.Expr:
+def _assemble(
+    num: sp.Expr, den_factors: list[sp.Expr], feedthrough: sp.Expr, delay: int, z: sp.Symbol
+) -> sp.Expr:
     """``(feedthrough + num/den) / z^delay`` with a factored, monic denominator.
 
     ``den_factors`` are monic in z; the numerator is collected in z with each
@@ -209,7 +212,9 @@ def zoh_discretize(G, s, z, T, delay=0):
         return _assemble(n, factors, feedthrough, total_delay, z)
 
     (remainder, denominator, feedthrough), restore = _checks.real_symbols(
-        [remainder, sp.expand(den.as_expr() * s), feedthrough], exclude={s})
-    result = by_pole_structure(compute, [remainder, denominator, feedthrough],
-                               lambda args: sp.Poly(args[1], s), s)
+        [remainder, sp.expand(den.as_expr() * s), feedthrough], exclude={s}
+    )
+    result = by_pole_structure(
+        compute, [remainder, denominator, feedthrough], lambda args: sp.Poly(args[1], s), s
+    )
     return result.xreplace(restore.mapping)

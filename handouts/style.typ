@@ -6,6 +6,7 @@
 
 #let course = "制御工学実験 II"
 #let experiment = "サーボモータのディジタル制御 — Digital control of a servo motor"
+#let licence = "Text and figures: CC BY 4.0 · code: BSD-3-Clause · report data anonymised"
 
 // pandoc's Typst writer emits #horizontalrule for "---"
 #let horizontalrule = line(length: 100%, stroke: 0.5pt + luma(160))
@@ -23,7 +24,7 @@
     #set text(9pt)
     #grid(columns: (1fr, auto), [#course ・ #experiment], [servo-z #version])
     #v(-4pt)
-    #grid(columns: (1fr, auto), text(fill: luma(90))[Handout (講義資料)], text(fill: luma(90))[#date])
+    #grid(columns: (1fr, auto), text(fill: luma(90))[Handout (講義資料) ・ #licence], text(fill: luma(90))[#date])
   ]
   if title != none {
     v(8pt)

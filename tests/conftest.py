@@ -63,6 +63,19 @@ def make_notebook(path, *sources, title="# Test notebook"):
     from nbformat.v4 import new_code_cell, new_markdown_cell, new_notebook
 
     nb = new_notebook(cells=[new_markdown_cell(title)] + [new_code_cell(src) for src in sources])
-    nb.metadata["kernelspec"] = {"name": "python3", "display_name": "Python 3", "language": "python"}
+    nb.metadata["kernelspec"] = {
+        "name": "python3",
+        "display_name": "Python 3",
+        "language": "python",
+    }
     nbformat.write(nb, path)
     return path
+
+
+def pytest_collection_modifyitems(config, items):
+    """Mark nbval's notebook cells ``slow``: ``make check`` leaves them out."""
+    import pytest
+
+    for item in items:
+        if str(item.fspath).endswith(".ipynb"):
+            item.add_marker(pytest.mark.slow)

@@ -2,6 +2,7 @@
 
 import pytest
 import sympy as sp
+from conftest import T, g, k, s, w, z
 
 from derivations import (
     bilinear,
@@ -13,8 +14,6 @@ from derivations import (
     step_response,
     zoh_discretize,
 )
-
-from conftest import T, g, k, s, w, z
 
 Tfree = sp.Symbol("Tfree")  # not declared positive
 

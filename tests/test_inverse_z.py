@@ -2,12 +2,11 @@
 
 import pytest
 import sympy as sp
+from conftest import T, g, k, series_coefficients, z
 from hypothesis import given
 from hypothesis import strategies as st
 
 from derivations import closed_loop, inverse_z, step_response
-
-from conftest import T, g, k, series_coefficients, z
 
 N_SAMPLES = 51  # k = 0 ... 50
 
@@ -64,8 +63,14 @@ REPORT_LOOP = g * T / (z**2 - z + g * T)
 def test_report_step_response_covers_every_regime():
     y = step_response(REPORT_LOOP, z, k)
     assert isinstance(y, sp.Piecewise)
-    for gT in (sp.Rational(1, 10), sp.Rational(1, 4), sp.Rational(1, 2), sp.Rational(9, 10),
-               1, sp.Rational(3, 2)):
+    for gT in (
+        sp.Rational(1, 10),
+        sp.Rational(1, 4),
+        sp.Rational(1, 2),
+        sp.Rational(9, 10),
+        1,
+        sp.Rational(3, 2),
+    ):
         for Tv in (sp.Rational(1, 50), sp.Rational(1, 2)):
             yk = y.subs({g: gT / Tv, T: Tv})
             assert not yk.has(sp.nan, sp.zoo), gT
@@ -85,6 +90,7 @@ def test_oscillatory_regime_is_in_real_form():
     assert oscillatory.has(sp.cos) and oscillatory.has(sp.sin) and not oscillatory.has(sp.I)
 
 
+@pytest.mark.slow  # a cubic with radicals: 8 s
 def test_two_samples_of_delay_numeric_is_exact():
     H = closed_loop(g, T / (z**2 * (z - 1)), z).subs(g * T, sp.Rational(1, 4))
     H = sp.cancel(H.subs(g, sp.Rational(1, 4) / T))

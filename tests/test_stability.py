@@ -3,21 +3,20 @@
 import numpy as np
 import pytest
 import sympy as sp
+from conftest import T, g, root_moduli, w, z
 from hypothesis import assume, given
 from hypothesis import strategies as st
 
 from derivations import (
     bilinear,
+    hurwitz_conditions,
     hurwitz_minors,
     is_schur_stable,
     jury_conditions,
     routh_array,
-    routh_conditions,
     stable_interval,
 )
 from derivations.delay import gain_bound_closed_form, stable_gain_interval
-
-from conftest import T, g, root_moduli, w, z
 
 x = sp.Symbol("x", real=True)
 
@@ -30,7 +29,7 @@ def test_report_jury_and_hurwitz_give_the_same_interval():
     chi = z**2 - z + g * T
     xs = sp.Symbol("xs", positive=True)
     jury = sp.And(*[sp.simplify(c) for c in jury_conditions(chi, z)]).subs(g * T, xs)
-    hurwitz = sp.And(*routh_conditions(bilinear(chi, z, w), w)).subs(g * T, xs)
+    hurwitz = sp.And(*hurwitz_conditions(bilinear(chi, z, w), w)).subs(g * T, xs)
     for value in (sp.Rational(1, 100), sp.Rational(1, 2), sp.Rational(99, 100)):
         assert jury.subs(xs, value) and hurwitz.subs(xs, value)
     for value in (1, sp.Rational(3, 2), 2):
@@ -48,7 +47,10 @@ def parametric_polynomials(draw):
     return sum((a + b * x) * z ** (n - i) for i, (a, b) in enumerate(zip(A, B)))
 
 
-@given(parametric_polynomials(), st.lists(st.fractions(-4, 4, max_denominator=7), min_size=6, max_size=6))
+@given(
+    parametric_polynomials(),
+    st.lists(st.fractions(-4, 4, max_denominator=7), min_size=6, max_size=6),
+)
 def test_stable_interval_matches_numpy_roots(P, points):
     S = stable_interval(P, z, x)
     for p in points:
@@ -80,7 +82,7 @@ def test_jury_hurwitz_and_roots_agree(P):
     if sp.degree(Q, w) == sp.degree(P, z):  # no root at z = -1
         lead = sp.Poly(Q, w).LC()
         Q = sp.expand(Q * sp.sign(lead))
-        hurwitz = all(bool(c) for c in routh_conditions(Q, w))
+        hurwitz = all(bool(c) for c in hurwitz_conditions(Q, w))
         assert hurwitz == by_roots
     assert is_schur_stable(coeffs) == by_roots
 

@@ -1,15 +1,12 @@
 """zoh_discretize against the report, a textbook closed form, and python-control c2d."""
 
 import control as ct
-import numpy as np
-import pytest
 import sympy as sp
+from conftest import T, s, z
 from hypothesis import given
 from hypothesis import strategies as st
 
 from derivations import zoh_discretize
-
-from conftest import T, s, z
 
 K, tau = sp.symbols("K tau", positive=True)
 
@@ -49,8 +46,10 @@ def _c2d_error(G, Tv):
     """Max relative difference between zoh_discretize and control.c2d at test points."""
     Gz = zoh_discretize(G, s, z, Tv)
     num, den = sp.fraction(sp.cancel(sp.together(G)))
-    sysc = ct.tf([float(c) for c in sp.Poly(num, s).all_coeffs()],
-                 [float(c) for c in sp.Poly(den, s).all_coeffs()])
+    sysc = ct.tf(
+        [float(c) for c in sp.Poly(num, s).all_coeffs()],
+        [float(c) for c in sp.Poly(den, s).all_coeffs()],
+    )
     sysd = ct.c2d(sysc, float(Tv), "zoh")
     f = sp.lambdify(z, Gz, "mpmath")
     err = 0.0

@@ -61,18 +61,19 @@ def font_dir() -> Path:
 
 def version_and_date() -> tuple[str, str, int]:
     """Package version + commit, the commit's date and its Unix time (for typst)."""
-    version = "0.0.0"
-    for line in (ROOT / "pyproject.toml").read_text(encoding="utf-8").splitlines():
-        if line.startswith("version"):
-            version = line.split("=", 1)[1].strip().strip('"')
-            break
+    from derivations import __version__ as version  # noqa: PLC0415  (importlib.metadata)
+
     try:
-        out = subprocess.run(["git", "-C", str(ROOT), "log", "-1", "--format=%h %ct"],
-                             capture_output=True, text=True, check=True).stdout.split()
+        out = subprocess.run(
+            ["git", "-C", str(ROOT), "log", "-1", "--format=%h %ct"],
+            capture_output=True,
+            text=True,
+            check=True,
+        ).stdout.split()
         commit, stamp = out[0], int(out[1])
     except (OSError, subprocess.CalledProcessError, IndexError, ValueError):
         commit, stamp = "", int(os.environ.get("SOURCE_DATE_EPOCH", "0"))
-    date = dt.datetime.fromtimestamp(stamp, dt.timezone.utc).strftime("%Y-%m-%d")
+    date = dt.datetime.fromtimestamp(stamp, dt.UTC).strftime("%Y-%m-%d")
     return (f"{version} ({commit})" if commit else version), date, stamp
 
 
@@ -81,12 +82,26 @@ def to_typst(notebook: Path, typ_dir: Path) -> Path:
     target = typ_dir / f"{notebook.stem}.typ"
     media = Path("media") / notebook.stem
     shutil.rmtree(typ_dir / media, ignore_errors=True)
-    cmd = [pandoc_path(), "--from", "ipynb+east_asian_line_breaks", "--to", "typst",
-           "--ipynb-output=all", "--columns=1000", "--lua-filter", str(HANDOUTS / "outputs.lua"),
-           f"--extract-media={media.as_posix()}", str(notebook), "--output", target.name]
+    cmd = [
+        pandoc_path(),
+        "--from",
+        "ipynb+east_asian_line_breaks",
+        "--to",
+        "typst",
+        "--ipynb-output=all",
+        "--columns=1000",
+        "--lua-filter",
+        str(HANDOUTS / "outputs.lua"),
+        f"--extract-media={media.as_posix()}",
+        str(notebook),
+        "--output",
+        target.name,
+    ]
     proc = subprocess.run(cmd, cwd=typ_dir, capture_output=True, text=True)
     if proc.returncode != 0 or proc.stderr.strip():
-        raise BuildError(f"{notebook.name}: pandoc failed: {proc.stderr.strip() or proc.returncode}")
+        raise BuildError(
+            f"{notebook.name}: pandoc failed: {proc.stderr.strip() or proc.returncode}"
+        )
     return target
 
 
@@ -95,13 +110,17 @@ def _typst_string(text: str) -> str:
 
 
 def wrapper(bodies: list[Path], version: str, date: str, combined: bool) -> str:
-    head = (f'#import "style.typ": *\n'
-            f"#show: handout.with(version: {_typst_string(version)}, date: {_typst_string(date)}, "
-            f"combined: {'true' if combined else 'false'})\n")
+    head = (
+        f'#import "style.typ": *\n'
+        f"#show: handout.with(version: {_typst_string(version)}, date: {_typst_string(date)}, "
+        f"combined: {'true' if combined else 'false'})\n"
+    )
     if combined:
-        head += (f"#title-block(title: [servo-z handouts], version: {_typst_string(version)}, "
-                 f"date: {_typst_string(date)})\n"
-                 "#outline(title: [Contents (目次)], depth: 2)\n")
+        head += (
+            f"#title-block(title: [servo-z handouts], version: {_typst_string(version)}, "
+            f"date: {_typst_string(date)})\n"
+            "#outline(title: [Contents (目次)], depth: 2)\n"
+        )
     else:
         head += f"#title-block(version: {_typst_string(version)}, date: {_typst_string(date)})\n"
     sep = "#pagebreak(weak: true)\n" if combined else ""
@@ -114,8 +133,13 @@ def compile_pdf(source: Path, stamp: int) -> tuple[bytes, int]:
 
     try:
         pdf, warnings = typst.compile_with_warnings(
-            str(source), root=str(source.parent), font_paths=[str(font_dir())],
-            ignore_system_fonts=True, timestamp=stamp, pdf_tags=False)
+            str(source),
+            root=str(source.parent),
+            font_paths=[str(font_dir())],
+            ignore_system_fonts=True,
+            timestamp=stamp,
+            pdf_tags=False,
+        )
     except typst.TypstError as exc:
         detail = (getattr(exc, "diagnostic", "") or str(exc)).strip()
         raise BuildError(f"{source.name}: typst error: {detail}") from None
@@ -126,26 +150,41 @@ def compile_pdf(source: Path, stamp: int) -> tuple[bytes, int]:
 
 
 def _parse(argv):
-    p = argparse.ArgumentParser(prog="python tools/build_handouts.py", description=__doc__.split("\n\n")[0])
-    p.add_argument("notebooks", nargs="*", type=Path,
-                   help="notebook paths, or names in notebooks/ (default: every notebook there)")
+    p = argparse.ArgumentParser(
+        prog="python tools/build_handouts.py", description=__doc__.split("\n\n")[0]
+    )
+    p.add_argument(
+        "notebooks",
+        nargs="*",
+        type=Path,
+        help="notebook paths, or names in notebooks/ (default: every notebook there)",
+    )
     p.add_argument("--out", type=Path, default=ROOT / "build" / "handouts", help="output folder")
-    p.add_argument("--stored", action="store_true", help="do not execute; typeset the stored outputs")
+    p.add_argument(
+        "--stored", action="store_true", help="do not execute; typeset the stored outputs"
+    )
     p.add_argument("--jobs", type=int, default=2, help="notebooks executed in parallel (default 2)")
-    p.add_argument("--no-combined", action="store_true",
-                   help="skip the combined handout (skipped anyway for a single notebook)")
+    p.add_argument(
+        "--no-combined",
+        action="store_true",
+        help="skip the combined handout (skipped anyway for a single notebook)",
+    )
     args = p.parse_args(argv)
     if args.jobs < 1:
         p.error(f"--jobs must be at least 1, got {args.jobs}")
     if args.out.exists() and not args.out.is_dir():
         p.error(f"--out {args.out} exists and is not a folder")
-    paths = [(n if n.exists() or n.parent != Path(".") else run_notebooks.NOTEBOOKS / n).resolve()
-             for n in args.notebooks] or run_notebooks.notebook_paths()
+    paths = [
+        (n if n.exists() or n.parent != Path(".") else run_notebooks.NOTEBOOKS / n).resolve()
+        for n in args.notebooks
+    ] or run_notebooks.notebook_paths()
     for n in paths:
         if not n.is_file():
             p.error(f"no such notebook: {n}")
         if not NAME.match(n.name):
-            p.error(f"{n.name}: notebook names must look like 01_name.ipynb (number, underscore, no spaces)")
+            p.error(
+                f"{n.name}: notebook names must look like 01_name.ipynb (number, underscore, no spaces)"
+            )
     if not paths:
         p.error("no notebooks found in notebooks/")
     return args, paths
@@ -206,8 +245,11 @@ def main(argv=None) -> int:
                 return 1
             bodies.append(body)
             ran = "stored outputs" if args.stored else f"executed {seconds:.1f} s"
-            print(f"[{i}/{n}] {path.name}: {ran}, typeset {time.perf_counter() - t0:.2f} s, "
-                  f"{pages} pages -> {_show(out / f'{path.stem}.pdf')}", flush=True)
+            print(
+                f"[{i}/{n}] {path.name}: {ran}, typeset {time.perf_counter() - t0:.2f} s, "
+                f"{pages} pages -> {_show(out / f'{path.stem}.pdf')}",
+                flush=True,
+            )
     if not args.no_combined and n > 1:
         combined = typ_dir / "combined.main.typ"
         combined.write_text(wrapper(bodies, version, date, combined=True), encoding="utf-8")

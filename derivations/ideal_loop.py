@@ -1,0 +1,82 @@
+"""Design insight for the report's loop: decay rate and step metrics against gT.
+
+For ``H(z) = x / (z^{d+1} - z^d + x)`` with ``x = gT`` the step response in
+samples depends on x alone, so rise time, settling time and overshoot (in
+samples) are functions of x, and in seconds they scale with T.
+
+* :func:`spectral_radius` -- the largest pole modulus, which sets the decay
+  ``ρ^k`` of the transient.  For d = 1 it is ``(1 + sqrt(1 - 4x))/2`` up to
+  x = 1/4 and ``sqrt(x)`` above: smallest (1/2) at the repeated pole x = 1/4;
+* :func:`ideal_step` -- the step response by the difference equation;
+* :func:`metrics_against_gain` -- :func:`~derivations.metrics.step_metrics`
+  over a sweep of x.
+
+Reference: Ogata, *Discrete-Time Control Systems*, 2nd ed., sec. 4-3 and 4-4
+(transient response and pole location in the z-plane).
+
+Examples
+--------
+>>> round(spectral_radius(0.25), 12), round(spectral_radius(0.81), 12)
+(0.5, 0.9)
+>>> ideal_step(0.5, 5).tolist()
+[0.0, 0.0, 0.5, 1.0, 1.25, 1.25]
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from ._checks import check_delay
+from .metrics import step_metrics
+
+__all__ = ["loop_poles", "spectral_radius", "ideal_step", "metrics_against_gain"]
+
+
+def loop_poles(x: float, delay: int = 1) -> np.ndarray:
+    """Poles of the loop, the roots of ``z^{d+1} - z^d + x`` (numeric)."""
+    d = check_delay(delay)
+    coeffs = np.zeros(d + 2)
+    coeffs[0], coeffs[1], coeffs[-1] = 1.0, -1.0, x
+    return np.roots(coeffs)
+
+
+def spectral_radius(x: float, delay: int = 1) -> float:
+    """Largest pole modulus of ``z^{d+1} - z^d + x`` (numeric roots)."""
+    return float(np.max(np.abs(loop_poles(x, delay))))
+
+
+def ideal_step(x: float, n: int, delay: int = 1, r: float = 1.0) -> np.ndarray:
+    """``θ(0..n)`` of the unit-gain loop: ``θ(k+1) = θ(k) + x (r - θ(k-d))``, k >= d.
+
+    This is the report's difference equation ``θ(k+2) = θ(k+1) - gT θ(k)
+    + gT r`` for d = 1, written as the loop computes it.
+    """
+    d = check_delay(delay)
+    if n < 0:
+        raise ValueError(f"n must be >= 0, got {n}")
+    y = np.zeros(n + 1)
+    for k in range(n):
+        e = r - y[k - d] if k >= d else 0.0  # nothing computed before k = d
+        y[k + 1] = y[k] + x * e
+    return y
+
+
+def metrics_against_gain(xs, n: int = 400, delay: int = 1, band: float = 0.05) -> dict:
+    """Rise time, settling time [samples] and overshoot [%] for each x = gT.
+
+    Returns a dict of arrays (NaN where the response did not settle or rise
+    within ``n`` samples) plus the spectral radius.
+    """
+    xs = np.asarray(xs, dtype=float)
+    out = {k: np.full(len(xs), math.nan) for k in ("rise", "settling", "overshoot", "radius")}
+    k = np.arange(n + 1)
+    for i, x in enumerate(xs):
+        m = step_metrics(k, ideal_step(x, n, delay), 1.0, band)
+        for key, value in (("rise", m.rise_time), ("settling", m.settling_time)):
+            if isinstance(value, (int, float)):
+                out[key][i] = value
+        out["overshoot"][i] = m.overshoot_percent
+        out["radius"][i] = spectral_radius(x, delay)
+    return out

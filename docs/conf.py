@@ -1,0 +1,42 @@
+"""Sphinx configuration of the servo-z site (built by ``make docs``).
+
+``tools/build_site.py`` stages this folder and the notebooks into
+``build/site-src/`` and builds ``build/site/``.  The notebooks are rendered
+from their stored outputs (never executed); MathJax is served from the site
+itself (``sphinx-mathjax-offline``), so the site works without a network.
+"""
+
+import derivations
+
+project = "servo-z"
+author = "The servo-z developers"
+copyright = "2026, The servo-z developers. Code: BSD-3-Clause; text: CC BY 4.0"
+release = version = derivations.__version__
+language = "en"
+
+extensions = [
+    "myst_nb",
+    "sphinx.ext.autodoc",
+    "numpydoc",
+    "sphinx.ext.mathjax",
+    "sphinx-mathjax-offline",
+]
+nb_execution_mode = "off"  # the notebooks' stored outputs, as nbval keeps them
+nb_output_stderr = "remove"
+nb_merge_streams = True
+myst_enable_extensions = ["dollarmath", "amsmath"]
+source_suffix = {".rst": "restructuredtext", ".md": "myst-nb", ".ipynb": "myst-nb"}
+exclude_patterns = ["_build", "**.ipynb_checkpoints", "notebooks/README.md"]
+
+autodoc_member_order = "bysource"
+autodoc_typehints = "none"
+numpydoc_show_class_members = False
+numpydoc_xref_param_type = False
+numpydoc_class_members_toctree = False
+
+html_theme = "furo"
+html_title = f"servo-z {release}"
+html_static_path = []
+html_last_updated_fmt = None
+html_copy_source = False
+html_show_sourcelink = False

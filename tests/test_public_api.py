@@ -1,0 +1,74 @@
+"""The package's face: its public names, its import cost, its version and licence files."""
+
+import subprocess
+import sys
+import tomllib
+import types
+from pathlib import Path
+
+import derivations
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def test_all_is_exactly_the_public_api():
+    names = set(derivations.__all__)
+    assert len(names) == len(derivations.__all__), "duplicates in __all__"
+    for name in names:
+        assert getattr(derivations, name) is not None
+    public = {
+        n
+        for n in dir(derivations)
+        if not n.startswith("_") and not isinstance(getattr(derivations, n), types.ModuleType)
+    }
+    assert public == names
+
+
+def test_renamed_and_private_internals():
+    assert not hasattr(derivations, "routh_conditions")
+    assert derivations.hurwitz_conditions.__module__ == "derivations.routh"
+    for private in ("_poles", "_laurent", "_regimes", "_checks", "_atomic"):
+        assert (ROOT / "derivations" / f"{private}.py").is_file()
+
+
+def test_import_loads_no_heavy_module():
+    code = (
+        "import sys, derivations; "
+        "print(*[m for m in ('scipy', 'matplotlib', 'control') if m in sys.modules])"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert out.stdout.strip() == ""
+
+
+def test_lab_names_load_on_first_use():
+    code = (
+        "import sys, derivations; derivations.identify; print('scipy' in sys.modules); "
+        "from derivations import bundled_runs; print(len(bundled_runs()))"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert out.stdout.split() == ["False", "6"]
+
+
+def test_figures_change_no_global_setting():
+    code = (
+        "import matplotlib; before = dict(matplotlib.rcParams); "
+        "from derivations.presentation import figures; from derivations import bundled_runs; "
+        "figures.run_figure(bundled_runs()[1]); "
+        "print(sorted(k for k in before if before[k] != matplotlib.rcParams[k]))"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert out.stdout.strip() == "[]"
+
+
+def test_versions_agree():
+    meta = tomllib.loads((ROOT / "pyproject.toml").read_text())["project"]
+    assert derivations.__version__ == meta["version"]
+    assert meta["name"] == "servo-z" and meta["license"] == "BSD-3-Clause"
+    assert f"version: {meta['version']}\n" in (ROOT / "CITATION.cff").read_text()
+    assert f"## [{meta['version']}]" in (ROOT / "CHANGELOG.md").read_text()
+
+
+def test_licence_files():
+    assert "BSD 3-Clause" in (ROOT / "LICENSE").read_text()
+    assert "Attribution 4.0 International" in (ROOT / "LICENSES" / "CC-BY-4.0.txt").read_text()
+    assert "CC BY 4.0" in (ROOT / "handouts" / "style.typ").read_text()

@@ -1,0 +1,189 @@
+"""PDF handouts: built from the stored notebooks, reproducible, Japanese embedded, failures clean.
+
+The full build (``make handouts``) executes the notebooks first; here the
+stored outputs are typeset (``--stored``), which nbval keeps current, so the
+test runs in seconds.
+"""
+
+import re
+import shutil
+import sys
+from pathlib import Path
+
+import pypdf
+import pytest
+from conftest import make_notebook
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "tools"))
+import build_handouts  # noqa: E402
+
+pytestmark = pytest.mark.slow  # kernels and typst: left out of `make check`
+
+NOTEBOOKS = [
+    "01_pulse_transfer_function",
+    "02_stability",
+    "03_step_response",
+    "04_experiment",
+    "05_errata",
+    "06_explorer",
+]
+
+
+def build(out, *extra):
+    return build_handouts.main(["--stored", "--out", str(out), *extra])
+
+
+@pytest.fixture(scope="module")
+def handouts(tmp_path_factory):
+    out = tmp_path_factory.mktemp("handouts")
+    assert build(out) == 0
+    return out
+
+
+def text_of(path):
+    return "".join(page.extract_text() for page in pypdf.PdfReader(path).pages)
+
+
+def test_one_pdf_per_notebook_and_a_combined_one(handouts):
+    pdfs = sorted(p.name for p in handouts.glob("*.pdf"))
+    assert pdfs == sorted([f"{n}.pdf" for n in NOTEBOOKS] + ["servo-z_handouts.pdf"])
+    pages = {n: len(pypdf.PdfReader(handouts / f"{n}.pdf").pages) for n in NOTEBOOKS}
+    assert all(2 <= p <= 12 for p in pages.values()), pages
+    combined = pypdf.PdfReader(handouts / "servo-z_handouts.pdf")
+    assert sum(pages.values()) <= len(combined.pages) <= sum(pages.values()) + 3
+    assert all(abs(float(page.mediabox.width) - 595.28) < 1 for page in combined.pages)  # A4
+    assert all(abs(float(page.mediabox.height) - 841.89) < 1 for page in combined.pages)
+
+
+def test_licence_version_and_no_personal_data(handouts):
+    import derivations
+
+    first = pypdf.PdfReader(handouts / "01_pulse_transfer_function.pdf").pages[0].extract_text()
+    assert "CC BY 4.0" in first and "BSD-3-Clause" in first
+    assert f"servo-z {derivations.__version__}" in first
+    assert not re.search(r"\b1[0-9]10[0-9]{4}\b", text_of(handouts / "servo-z_handouts.pdf"))
+
+
+def test_text_layer_has_key_strings(handouts):
+    combined = text_of(handouts / "servo-z_handouts.pdf")
+    squeezed = "".join(combined.split())  # typst spaces Latin inside Japanese (逆 z 変換)
+    for term in (
+        "パルス伝達関数",
+        "零次ホールド",
+        "安定判別",
+        "双一次変換",
+        "逆z変換",
+        "整定時間",
+        "実験結果",
+        "正誤表",
+        "制御工学実験 II",
+        "Contents (目次)",
+    ):
+        assert "".join(term.split()) in squeezed, term
+    stability = text_of(handouts / "02_stability.pdf")
+    assert "0 < g < 1/T" in stability and "Jury" in stability
+
+
+def test_japanese_font_is_embedded(handouts):
+    reader = pypdf.PdfReader(handouts / "04_experiment.pdf")
+    embedded = {}
+    for page in reader.pages:
+        for font in page["/Resources"]["/Font"].values():
+            font = font.get_object()
+            descriptor = (
+                font["/DescendantFonts"][0].get_object()["/FontDescriptor"].get_object()
+                if "/DescendantFonts" in font
+                else font.get("/FontDescriptor", {})
+            )
+            embedded[str(font["/BaseFont"])] = any(
+                k in descriptor for k in ("/FontFile", "/FontFile2", "/FontFile3")
+            )
+    ipa = [name for name in embedded if "IPAexGothic" in name]
+    assert ipa and all(embedded[name] for name in ipa)
+    assert all(embedded.values())
+
+
+def test_hidden_code_is_hidden_and_other_code_shown(handouts):
+    text = text_of(handouts / "01_pulse_transfer_function.pdf")
+    assert "import control as ct" not in text  # the set-up cell is tagged hide-input
+    assert "zoh_discretize(1 / s, s, z, T)" in text  # ordinary code is shown
+    explorer = text_of(handouts / "06_explorer.pdf")
+    assert (
+        "FloatSlider" not in explorer and "interactive(" not in explorer
+    )  # hide-cell: the widget cell
+    assert "explorer_figure(g_, T_, d_)" in explorer  # the static fallback
+
+
+def test_inline_code_stays_inline(handouts):
+    text = " ".join(text_of(handouts / "02_stability.pdf").split())
+    assert "derived exactly by stable_interval for each d" in text
+
+
+def test_equation_numbers_and_math(handouts):
+    text = text_of(handouts / "01_pulse_transfer_function.pdf")
+    assert "(1)" in text and "(2)" in text
+
+
+def test_two_builds_are_identical(handouts, tmp_path):
+    assert build(tmp_path) == 0
+    for pdf in handouts.glob("*.pdf"):
+        assert (tmp_path / pdf.name).read_bytes() == pdf.read_bytes(), pdf.name
+
+
+def test_typst_warning_fails_the_build(tmp_path):
+    source = tmp_path / "warn.typ"
+    source.write_text('#set text(font: "No Such Font")\nHello\n', encoding="utf-8")
+    with pytest.raises(build_handouts.BuildError, match="warning"):
+        build_handouts.compile_pdf(source, 0)
+
+
+def test_failing_notebook_exits_nonzero_naming_cell_and_leaves_no_stale_pdf(tmp_path, capsys):
+    bad = make_notebook(tmp_path / "09_broken.ipynb", "x = 1", "raise RuntimeError('boom')")
+    out = tmp_path / "out"
+    out.mkdir()
+    (out / "09_broken.pdf").write_bytes(b"%PDF-1.7 stale")
+    (out / "servo-z_handouts.pdf").write_bytes(b"%PDF-1.7 stale")
+    assert build_handouts.main([str(bad), "--out", str(out)]) == 1
+    captured = capsys.readouterr()
+    assert "09_broken.ipynb: cell 3" in captured.err and "RuntimeError: boom" in captured.err
+    assert not (out / "09_broken.pdf").exists() and not (out / "servo-z_handouts.pdf").exists()
+    assert not list(out.glob("*.tmp"))
+
+
+def test_single_notebook_by_name_and_no_combined(tmp_path, capsys):
+    assert build(tmp_path, "05_errata.ipynb") == 0  # a bare name is looked up in notebooks/
+    assert sorted(p.name for p in tmp_path.glob("*.pdf")) == ["05_errata.pdf"]
+    assert "1 handout in" in capsys.readouterr().out
+
+
+def test_good_notebook_builds_from_a_fresh_execution(tmp_path):
+    good = make_notebook(
+        tmp_path / "08_small.ipynb",
+        "import sympy as sp\nsp.init_printing(use_latex='mathjax')\nsp.Symbol('x')**2",
+    )
+    source = good.read_bytes()
+    assert build_handouts.main([str(good), "--out", str(tmp_path / "out"), "--no-combined"]) == 0
+    assert good.read_bytes() == source  # sources untouched
+    assert (tmp_path / "out" / "executed" / "08_small.ipynb").is_file()
+    assert "x" in text_of(tmp_path / "out" / "08_small.pdf")
+
+
+@pytest.mark.parametrize(
+    "argv, message",
+    [
+        (["--jobs", "0"], "--jobs must be at least 1"),
+        (["no/such.ipynb"], "no such notebook"),
+    ],
+)
+def test_bad_options(argv, message, capsys):
+    with pytest.raises(SystemExit) as info:
+        build_handouts.main(argv)
+    assert info.value.code == 2 and message in capsys.readouterr().err
+
+
+def test_notebook_name_with_space_is_refused(tmp_path, capsys):
+    path = tmp_path / "01 my notebook.ipynb"
+    shutil.copy(Path(__file__).resolve().parents[2] / "notebooks" / "05_errata.ipynb", path)
+    with pytest.raises(SystemExit):
+        build_handouts.main([str(path), "--out", str(tmp_path / "o")])
+    assert "notebook names must look like 01_name.ipynb" in capsys.readouterr().err
