@@ -1,201 +1,148 @@
-"""Local (Laurent) coefficients of a rational function at its poles.
+"""Laurent coefficients of a rational function at the roots of one denominator factor.
 
-For ``R(x) = N(x) / (lead * prod (x - p_i)^{m_i})`` the coefficient of
-``1/(x - p)^j`` in the partial-fraction expansion is the Taylor coefficient
-``g_{m-j}`` of ``g(x) = (x - p)^m R(x)`` at ``p`` (Ogata, *Discrete-Time
-Control Systems*, 2nd ed., §2-5, the residue method).  Both the ZOH
-discretisation and the inverse z-transform use it, with each pole value
-replaced by a placeholder symbol so that the algebra stays rational; the
-caller substitutes the real values at the end.
+For ``R(x) = N(x) / (lead * prod_j q_j(x)^{m_j})`` and a root ``p`` of the
+factor ``q = q_i`` (multiplicity ``m``), the partial-fraction expansion has
+the terms ``a_j / (x - p)^j``, j = 1..m, with ``a_j`` the Taylor coefficient
+of order ``m - j`` of ``(x - p)^m R(x)`` at ``p`` (Ogata, *Discrete-Time
+Control Systems*, 2nd ed., §2-5, the residue method).  Here the
+computation is done once for *every* root of ``q`` at the same time: ``p``
+is a symbol ``P`` subject to ``q(P) = 0``, so each ``a_j`` comes back as a
+polynomial in ``P`` of degree below ``deg q`` with coefficients in the field
+of the parameters (Q(g, T, e^{-T/tau}, ...)).  Substituting a root gives its
+coefficient; summing over the roots (``RootSum``) gives the whole factor's
+contribution without solving ``q``.
+
+Method: write ``x = P + h``.  Then ``(x - p)^m R = N(P+h) / (D(P+h)
+Q(P+h)^m)`` with ``D`` the other factors and ``Q(x) = q(x)/(x - P)`` (exact
+synthetic division), and the coefficients of ``h^0 .. h^{m-1}`` follow by
+power-series division in ``K[P]/(q(P))``; the one inverse needed, of
+``D(P) q'(P)^m``, exists because the roots of ``q`` are simple and not
+roots of ``D``.
 """
 
 from __future__ import annotations
 
-from collections.abc import Sequence
-from dataclasses import dataclass
-
 import sympy as sp
 
-from ._poles import Pole
-
-__all__ = [
-    "Root",
-    "placeholder_roots",
-    "taylor_coefficients",
-    "algebraic_taylor_coefficients",
-    "real_part",
-    "imag_part",
-    "evaluate_reduced",
-    "pole_coefficients",
-    "tidy",
-]
+__all__ = ["local_coefficients"]
 
 
-@dataclass(frozen=True)
-class Root:
-    """One root as the algebra sees it: a placeholder value and its order.
-
-    ``pole_index`` points back to the :class:`Pole` it comes from; a pair
-    contributes two roots, ``conjugate=False`` for ``U + iV`` and ``True`` for
-    ``U - iV``.
-    """
-
-    value: sp.Expr
-    order: int
-    pole_index: int
-    conjugate: bool = False
+def _reduce(expr_poly: sp.Poly, modulus: sp.Poly) -> sp.Poly:
+    return expr_poly.rem(modulus) if expr_poly.degree() >= modulus.degree() else expr_poly
 
 
-def placeholder_roots(poles: Sequence[Pole]):
-    """Replace every pole by real placeholder symbols.
-
-    Returns ``(roots, values)``: the list of :class:`Root` (pairs give two)
-    and the substitution ``{placeholder: true value}`` to apply at the end.
-    A real pole ``p`` becomes ``R_i``; a pair ``u ± iv`` becomes
-    ``U_i ± i V_i``.
-    """
-    roots: list[Root] = []
-    values: dict[sp.Symbol, sp.Expr] = {}
-    for i, pole in enumerate(poles):
-        if pole.pair:
-            u, v = sp.Dummy(f"U{i}", real=True), sp.Dummy(f"V{i}", positive=True)
-            values[u], values[v] = pole.re, pole.im
-            roots.append(Root(u + sp.I * v, pole.order, i))
-            roots.append(Root(u - sp.I * v, pole.order, i, conjugate=True))
-        elif pole.value.is_zero:
-            roots.append(Root(sp.Integer(0), pole.order, i))
-        else:
-            r = sp.Dummy(f"R{i}", real=True, nonzero=True)
-            values[r] = pole.value
-            roots.append(Root(r, pole.order, i))
-    return roots, values
+def _taylor_at(poly_z: sp.Poly, P: sp.Symbol, order: int, modulus: sp.Poly, field):
+    """Taylor coefficients ``poly^(r)(P)/r!`` (r < order) of a polynomial in x, reduced mod q(P)."""
+    out = []
+    current = poly_z
+    for r in range(order):
+        value = sp.Poly(current.as_expr().subs(current.gen, P), P, domain=field)
+        out.append(_reduce(value, modulus) * sp.Rational(1, sp.factorial(r)))
+        if r + 1 < order:
+            current = current.diff(current.gen)
+    return out
 
 
-def _taylor(g: sp.Expr, var: sp.Symbol, point: sp.Expr, order: int) -> list[sp.Expr]:
-    """``g^(j)(point) / j!`` for j < order (uncancelled)."""
-    coefficients = []
-    for j in range(order):
-        coefficients.append(g.subs(var, point) / sp.factorial(j))
-        if j + 1 < order:
-            g = sp.diff(g, var)
-    return coefficients
+def _quotient_taylor(q: sp.Poly, P: sp.Symbol, order: int, modulus: sp.Poly, field):
+    """Taylor coefficients at x = P of ``Q(x) = q(x)/(x - P)`` (a polynomial in x and P)."""
+    a = q.all_coeffs()  # highest first: a_0 x^n + ... + a_n
+    n = len(a) - 1
+    # synthetic division: c_0 = a_0, c_i = a_i + P c_{i-1}; Q = sum c_i x^(n-1-i)
+    c = [sp.Poly(a[0], P, domain=field)]
+    for i in range(1, n):
+        c.append(_reduce(sp.Poly(a[i], P, domain=field) + c[-1] * sp.Poly(P, P, domain=field), modulus))
+    out = []
+    for r in range(order):
+        total = sp.Poly(0, P, domain=field)
+        for i, ci in enumerate(c):
+            power = n - 1 - i  # x^power; its r-th Taylor coefficient at P is binom(power, r) P^(power-r)
+            if power >= r:
+                term = ci * sp.Poly(sp.binomial(power, r) * P ** (power - r), P, domain=field)
+                total += term
+        out.append(_reduce(total, modulus))
+    return out
 
 
-def taylor_coefficients(
-    numerator: sp.Expr, lead: sp.Expr, roots: Sequence[Root], index: int, var: sp.Symbol
-) -> list[sp.Expr]:
-    """Taylor coefficients ``g_0 .. g_{m-1}`` of ``(var - p)^m R(var)`` at ``p``.
+def _series_mul(a, b, order, modulus):
+    out = []
+    for n in range(order):
+        total = a[0] * 0
+        for i in range(n + 1):
+            total += a[i] * b[n - i]
+        out.append(_reduce(total, modulus))
+    return out
 
-    ``R = numerator / (lead * prod (var - root)^order)`` and ``p`` is
-    ``roots[index]``.
+
+def _series_inverse(a, order, modulus):
+    inv0 = a[0].invert(modulus)
+    out = [inv0]
+    for n in range(1, order):
+        total = a[0] * 0
+        for i in range(1, n + 1):
+            total += a[i] * out[n - i]
+        out.append(_reduce(-total * inv0, modulus))
+    return out
+
+
+def local_coefficients(numerator: sp.Poly, lead, factors, index: int, P: sp.Symbol, field,
+                       reduce: bool = True):
+    """``[a_1, ..., a_m]`` at the roots of ``factors[index]``, as polynomials in ``P``.
+
+    Parameters
+    ----------
+    numerator : Poly in x
+    lead : Expr
+        Constant factor of the denominator.
+    factors : sequence of (Poly, int)
+        Monic denominator factors in x with multiplicities; their roots must
+        be simple and distinct from factor to factor.
+    index : int
+        Which factor's roots.
+    P : Symbol
+        Stands for a root of ``factors[index]``.
+    field : Domain
+        A field holding every coefficient (e.g. ``QQ.frac_field(g, T)``).
+    reduce : bool
+        True: polynomials in P of degree below ``deg q`` (one inversion
+        modulo ``q``, cheap over Q).  False: rational functions of P, no
+        inversion -- the choice for a sum over the roots with many
+        parameters, where the inversion would cost more than it saves.
 
     Examples
     --------
     >>> import sympy as sp
-    >>> x = sp.Symbol('x')
-    >>> roots = [Root(sp.Integer(0), 2, 0), Root(sp.Integer(1), 1, 1)]
-    >>> taylor_coefficients(sp.Integer(1), sp.Integer(1), roots, 0, x)  # 1/(x^2 (x-1))
-    [-1, -1]
+    >>> x, P = sp.symbols('x P')
+    >>> q = sp.Poly(x**2 + 1, x)                       # R = 1/(x^2 + 1): residue 1/(2P)
+    >>> [c.as_expr() for c in local_coefficients(sp.Poly(1, x), 1, [(q, 1)], 0, P, sp.QQ)]
+    [-P/2]
     """
-    p, m = roots[index].value, roots[index].order
-    rest = lead
-    for j, r in enumerate(roots):
-        if j != index:
-            rest *= (var - r.value) ** r.order
-    return [sp.cancel(c) for c in _taylor(numerator / rest, var, p, m)]
+    q, m = factors[index]
+    if not reduce:
+        return _unreduced(numerator, lead, factors, index, P)
+    modulus = sp.Poly(q.as_expr().subs(q.gen, P), P, domain=field)
+    num = _taylor_at(numerator.set_domain(field), P, m, modulus, field)
+    den = [sp.Poly(sp.sympify(lead), P, domain=field)] + [sp.Poly(0, P, domain=field)] * (m - 1)
+    for j, (f, mult) in enumerate(factors):
+        if j == index:
+            continue
+        power = sp.Poly(f.as_expr() ** mult, f.gen, domain=field)
+        den = _series_mul(den, _taylor_at(power, P, m, modulus, field), m, modulus)
+    local = _quotient_taylor(q.set_domain(field), P, m, modulus, field)
+    for _ in range(m):
+        den = _series_mul(den, local, m, modulus)
+    series = _series_mul(num, _series_inverse(den, m, modulus), m, modulus)
+    return [series[m - j] for j in range(1, m + 1)]
 
 
-def real_part(expr: sp.Expr) -> sp.Expr:
-    """Real part of a rational expression in real placeholders and ``I``."""
-    return sp.cancel((expr + expr.subs(sp.I, -sp.I)) / 2)
-
-
-def imag_part(expr: sp.Expr) -> sp.Expr:
-    """Imaginary part of a rational expression in real placeholders and ``I``."""
-    return sp.cancel((expr - expr.subs(sp.I, -sp.I)) / (2 * sp.I))
-
-
-def algebraic_taylor_coefficients(
-    numerator: sp.Expr, denominator: sp.Poly, pole: Pole, var: sp.Symbol
-) -> list[sp.Poly]:
-    """Taylor coefficients of ``(var - p)^m N/D`` at a root ``p`` of a rational factor.
-
-    The algebra is done in Q[P]/(f(P)), where f is the pole's irreducible
-    factor, so each coefficient comes back as a polynomial in P of degree
-    below deg f -- small and exact whatever radicals or ``CRootOf`` the root
-    itself needs.  Evaluate it with :func:`evaluate_reduced`.
-    """
-    f, m = pole.factor, pole.order
-    P = sp.Dummy("P")
-    fz = f.as_expr()
-    rest = sp.quo(denominator.as_expr(), fz**m, var)
-    local = sp.quo(fz, var - P, var)  # f(z)/(z - P), exact because f(P) = 0
-    modulus = sp.Poly(f.as_expr().subs(var, P), P)
-    coefficients = []
-    for c in _taylor(numerator / (rest * local**m), var, P, m):
-        num, den = sp.fraction(sp.cancel(c))
-        inverse = sp.invert(sp.Poly(den, P), modulus)
-        coefficients.append((sp.Poly(num, P) * inverse).rem(modulus))
-    return coefficients
-
-
-def evaluate_reduced(reduced: sp.Poly, pole: Pole) -> tuple[sp.Expr, sp.Expr]:
-    """Real and imaginary parts of ``reduced(p)`` for the pole's value ``p``."""
-    if not pole.pair:
-        return sp.Add(*(c * pole.value**i for (i,), c in reduced.terms())), sp.Integer(0)
-    re_sum, im_sum = [], []
-    for (i,), c in reduced.terms():
-        for l in range(i + 1):  # binomial expansion of (re + i im)^i
-            term = c * sp.binomial(i, l) * pole.re ** (i - l) * pole.im**l
-            if l % 2 == 0:
-                re_sum.append(term * (-1) ** (l // 2))
-            else:
-                im_sum.append(term * (-1) ** (l // 2))
-    return sp.Add(*re_sum), sp.Add(*im_sum)
-
-
-def tidy(expr: sp.Expr) -> sp.Expr:
-    """Cheap, exact tidying of a coefficient (no numeric approximation)."""
-    expr = sp.cancel(expr)
-    if expr.has(sp.CRootOf):
-        return expr
-    if expr.has(sp.Pow):
-        expr = sp.radsimp(expr)
-    return sp.factor(expr) if expr.free_symbols else expr
-
-
-def pole_coefficients(
-    numerator,
-    denominator: sp.Poly,
-    lead,
-    poles,
-    roots,
-    values,
-    index: int,
-    var: sp.Symbol,
-    tidy=tidy,
-):
-    """Taylor coefficients ``g_0..g_{m-1}`` at ``roots[index]`` as (real, imaginary) parts.
-
-    ``g(var) = (var - p)^m numerator/denominator``; for a real pole the
-    imaginary parts are 0.  Uses the reduced algebra of
-    :func:`algebraic_taylor_coefficients` for roots of rational factors and
-    the placeholder algebra of :func:`taylor_coefficients` otherwise.
-    """
-    pole = poles[roots[index].pole_index]
-    if pole.factor is not None:  # algebraic root: work modulo its minimal polynomial
-        reduced = algebraic_taylor_coefficients(numerator, denominator, pole, var)
-        return [evaluate_reduced(c, pole) for c in reduced]
-    if not pole.pair and pole.value.is_rational_function():
-        # a rational root: divide it out exactly, no placeholders or radicals
-        rest = sp.quo(denominator.as_expr(), (var - pole.value) ** pole.order, var)
-        return [
-            (tidy(c), sp.Integer(0)) for c in _taylor(numerator / rest, var, pole.value, pole.order)
-        ]
-    parts = []
-    for a in taylor_coefficients(numerator, lead, roots, index, var):
-        if pole.pair:
-            parts.append((tidy(real_part(a).subs(values)), tidy(imag_part(a).subs(values))))
-        else:
-            parts.append((tidy(a.subs(values)), sp.Integer(0)))
-    return parts
+def _unreduced(numerator, lead, factors, index, P):
+    """The coefficients as rational functions of P (no modular inversion)."""
+    q, m = factors[index]
+    x = q.gen
+    h = sp.Dummy("h")
+    quotient = sp.quo(q.as_expr(), x - P, x)  # exact: q(x)/(x - P), a polynomial in x, P
+    rest = sp.Mul(*(f.as_expr() ** mult for j, (f, mult) in enumerate(factors) if j != index))
+    local = (numerator.as_expr() / (lead * rest * quotient**m)).subs(x, P + h)
+    if m == 1:
+        return [sp.together(local.subs(h, 0))]
+    series = sp.series(local, h, 0, m).removeO()
+    return [sp.together(series.coeff(h, m - j)) for j in range(1, m + 1)]

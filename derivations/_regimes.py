@@ -1,20 +1,24 @@
 """Results that stay valid across every pole structure of a symbolic system.
 
-A closed form built from the poles of a denominator (partial fractions, ZOH,
-inverse z) is valid only while the pole structure stays the same.  When the
-coefficients hold symbols the structure changes on special sets:
+A closed form built from the roots of a denominator is valid only while
+its root structure stays the same.  When the coefficients hold parameters,
+the structure changes on special sets:
 
-* a quadratic factor's discriminant vanishes (two poles merge: the report's
-  critically damped loop, gT = 1/4);
-* two factors share a root (their resultant vanishes), e.g. a pole meeting the
-  pole at zero;
-* a factor's leading coefficient vanishes (its degree drops).
+* a factor's discriminant vanishes (two roots merge: the report's critically
+  damped loop, gT = 1/4; any degree);
+* two factors share a root (their resultant vanishes), e.g. a pole meeting
+  the pole at z = 1 of the step;
+* a coefficient of a monic factor has a pole (its leading coefficient
+  vanished: the degree drops).
 
-:func:`by_pole_structure` finds those sets, solves each for one symbol,
-recomputes the result there, and returns a ``Piecewise`` whose generic branches
-come from :func:`derivations._poles.pole_structures`.  Conditions that the
-symbols' assumptions already rule out (``g*T = 0`` with positive g, T) are
-dropped, so no branch is ever ``nan`` or ``zoo``.
+:func:`by_pole_structure` finds those sets, solves each for one parameter,
+recomputes the result there, and returns a ``Piecewise`` whose generic
+branches come from :func:`derivations._poles.root_structures`.  Conditions
+that cannot hold -- ruled out by the parameters' assumptions (``g*T = 0``
+with positive g, T) or, for constants such as ``exp(-1/2)``, by a certified
+numeric sign -- are dropped, so no branch is ever ``nan`` or ``zoo``.
+Generators of constants (:mod:`derivations._constants`) are never solved
+for: they are numbers, not parameters.
 """
 
 from __future__ import annotations
@@ -24,106 +28,129 @@ from collections.abc import Callable, Sequence
 
 import sympy as sp
 
-from ._poles import Pole, pole_structures
+from ._poles import root_structures
 
 __all__ = ["by_pole_structure"]
 
-Compute = Callable[[Sequence[sp.Expr], sp.Expr, list[Pole]], sp.Expr]
+#: Polynomial degree in a parameter up to which special cases are solved.
+_MAX_SOLVE_DEGREE = 4
 
 
-def _critical_polynomials(poly: sp.Poly, var: sp.Symbol) -> list[sp.Expr]:
-    """Polynomials in the parameters whose zeros change the pole structure."""
-    _, factors = sp.factor_list(poly.as_expr(), var)
-    factors = [sp.Poly(f, var) for f, _ in factors if sp.Poly(f, var).degree() > 0]
+def _critical_polynomials(fraction, consts) -> list[sp.Expr]:
+    """Expressions in the parameters whose zeros change the root structure."""
+    var = fraction.var
+    factors = [f for f, _ in fraction.factors]
     critical: list[sp.Expr] = []
     for f in factors:
         if not (f.free_symbols - {var}):
             continue
-        critical.append(f.LC())
-        if f.degree() == 2:
+        for c in f.all_coeffs():
+            critical.append(sp.fraction(sp.together(c))[1])
+        if f.degree() >= 2:
             critical.append(f.discriminant())
     for f, h in itertools.combinations(factors, 2):
         if (f.free_symbols | h.free_symbols) - {var}:
             critical.append(sp.resultant(f.as_expr(), h.as_expr(), var))
-    irreducible: list[sp.Expr] = []
+    pieces: list[sp.Expr] = []
     for c in critical:
-        c = sp.sympify(c)
+        c = sp.fraction(sp.together(sp.sympify(c)))[0]
         if not c.free_symbols:
             continue
         for piece, _ in sp.factor_list(c)[1]:
-            if piece.free_symbols and piece.is_zero is not False and piece not in irreducible:
-                irreducible.append(piece)
-    return irreducible
+            if piece.free_symbols and piece not in pieces:
+                pieces.append(piece)
+    return pieces
 
 
-def _solve_for_one_symbol(equation: sp.Expr, prefer: Sequence[sp.Symbol]):
-    """Solutions ``(symbol, value)`` of ``equation = 0`` for the first solvable symbol.
-
-    Returns ``[]`` if the assumptions on the symbols exclude every solution.
-    """
-    free = equation.free_symbols
-    order = [s for s in prefer if s in free] + sorted(free - set(prefer), key=str)
+def _solve(equation: sp.Expr, consts, prefer: Sequence[sp.Symbol]):
+    """Solutions ``(symbol, value)`` of ``equation = 0``; [] if it cannot hold."""
+    sign = consts.sign(equation)
+    if sign is not None and sign != 0:
+        return []
+    params = equation.free_symbols - consts.symbols
+    restored = consts.restore(equation)
+    if sign == 0 or not params:
+        if sign == 0:
+            raise ValueError(
+                f"the root structure is degenerate: {restored} vanishes at the true values of "
+                "its constants; simplify the coefficients (e.g. sp.nsimplify) and try again"
+            )
+        raise ValueError(
+            f"cannot decide whether {restored} is zero, which decides the pole structure; "
+            "substitute numbers for its symbols"
+        )
+    order = [s for s in prefer if s in params] + sorted(params - set(prefer), key=str)
     for sym in order:
-        if not equation.is_polynomial(sym) or sp.degree(equation, sym) < 1:
+        if not equation.is_polynomial(sym) or not 1 <= sp.degree(equation, sym) <= _MAX_SOLVE_DEGREE:
             continue
         try:
             solutions = sp.solve(equation, sym)
         except NotImplementedError:
             continue
+        if any(isinstance(v, sp.CRootOf) for v in solutions):
+            continue
         return [(sym, v) for v in solutions if sym not in v.free_symbols]
-    raise ValueError(f"cannot solve the pole-structure condition {equation} = 0")
+    raise ValueError(
+        f"the pole structure changes where {restored} = 0, which cannot be solved in closed "
+        f"form for {', '.join(sorted(str(s) for s in params))}; substitute numbers for them"
+    )
 
 
 def by_pole_structure(
-    compute: Compute,
-    args: Sequence[sp.Expr],
-    denominator: Callable[[Sequence[sp.Expr]], sp.Poly],
-    var: sp.Symbol,
+    compute: Callable,
+    fraction,
+    consts,
+    *,
+    form: str = "auto",
+    complex_coefficients: bool = False,
     prefer: Sequence[sp.Symbol] = (),
 ) -> sp.Expr:
-    """Evaluate ``compute`` on every pole structure and join them in a Piecewise.
+    """Evaluate ``compute`` on every pole structure and join them in a ``Piecewise``.
 
     Parameters
     ----------
     compute : callable
-        ``compute(args, lead, poles)`` returns the closed form for a fixed
-        pole structure (``lead`` is the leading coefficient of the
-        denominator, ``poles`` a list of :class:`~derivations._poles.Pole`).
-    args : sequence of Expr
-        The expressions the result is computed from; special cases substitute
-        into them and recompute.
-    denominator : callable
-        ``denominator(args)`` gives the polynomial (in ``var``) whose roots are
-        the poles.
-    var : Symbol
-        The polynomial variable (``s`` or ``z``).
+        ``compute(fraction, roots)`` returns the closed form for one
+        structure (``roots``: a :class:`~derivations._poles.Roots` per factor).
+    fraction : :class:`~derivations._fraction.Fraction`
+    consts : :class:`~derivations._constants.Constants`
+    form, complex_coefficients
+        Passed to :func:`~derivations._poles.root_structures`.
     prefer : sequence of Symbol
-        Symbols to solve special-case conditions for, in order of preference.
+        Parameters to solve special-case conditions for, in order of preference.
 
     Returns
     -------
     Expr
         A plain expression when the structure cannot change, else a
-        ``Piecewise`` covering every case; equality cases come first.
+        ``Piecewise`` covering every case, equality cases first.  Conditions
+        are in the generators' symbols (the caller restores them).
 
     Examples
     --------
     >>> import sympy as sp
+    >>> from derivations._fraction import split_fraction
+    >>> from derivations._constants import Constants
     >>> z, a = sp.Symbol('z'), sp.Symbol('a', positive=True)
-    >>> count = lambda args, lead, poles: sp.Integer(len(poles))
-    >>> by_pole_structure(count, [(z - 1)*(z - a)], lambda args: sp.Poly(args[0], z), z)
+    >>> count = lambda fraction, roots: sp.Integer(len(fraction.factors))
+    >>> by_pole_structure(count, split_fraction(1, (z - 1)*(z - a), z), Constants())
     Piecewise((1, Eq(a, 1)), (2, True))
     """
-    poly = denominator(args)
     branches: list[tuple[sp.Expr, sp.Basic]] = []
-    for equation in _critical_polynomials(poly, var):
-        for sym, value in _solve_for_one_symbol(equation, prefer):
-            special = [sp.sympify(a).subs(sym, value) for a in args]
-            branches.append(
-                (by_pole_structure(compute, special, denominator, var, prefer), sp.Eq(sym, value))
+    for equation in _critical_polynomials(fraction, consts):
+        for sym, value in _solve(equation, consts, prefer):
+            special = fraction.subs({sym: value})
+            result = by_pole_structure(
+                compute,
+                special,
+                consts,
+                form=form,
+                complex_coefficients=complex_coefficients,
+                prefer=prefer,
             )
-    for condition, lead, poles in pole_structures(poly, var):
-        branches.append((compute(args, lead, poles), condition))
+            branches.append((result, sp.Eq(sym, value)))
+    for condition, roots in root_structures(fraction, consts, form, complex_coefficients):
+        branches.append((compute(fraction, roots), condition))
     if len(branches) == 1:
         return branches[0][0]
     branches[-1] = (branches[-1][0], sp.true)

@@ -1,15 +1,29 @@
-"""Exact inverse z-transform of a rational function, in real form.
+"""Exact inverse z-transform of a rational function.
 
 Method (Ogata, *Discrete-Time Control Systems*, 2nd ed., §2-5): expand
 ``F(z)/z`` in partial fractions.  A term ``A/(z-p)^j`` of ``F(z)/z`` is the
 term ``A z/(z-p)^j`` of ``F(z)``, whose inverse is
 ``A * binomial(k, j-1) * p^(k-j+1)`` for every ``k >= 0``; a term ``B/z^j``
 (a pole at the origin, from computation delay or a proper-but-not-strictly
-proper ``F``) is the finite term ``B * delta(k - j + 1)``.  Complex-conjugate
-pairs ``p = rho e^{i phi}`` are combined into
-``2 binomial(k, j-1) rho^(k-j+1) (Re A cos((k-j+1)phi) - Im A sin((k-j+1)phi))``.
-When the pole structure depends on symbols the result is a ``Piecewise``
-over every regime (:mod:`derivations._regimes`).
+proper ``F``) is the finite term ``B * delta(k - j + 1)``.
+
+The coefficients ``A`` are computed once per denominator factor for all of
+its roots (:mod:`derivations._laurent`), as polynomials in a root ``p``.
+Each factor's contribution is then written
+
+* with explicit roots: real roots as geometric terms, complex-conjugate
+  pairs ``p = rho e^{i phi}`` in real form
+  ``2 binomial(k, j-1) rho^(k-j+1) (Re A cos((k-j+1)phi) - Im A sin((k-j+1)phi))``,
+  the roots of a factor with complex coefficients as they are; or
+* as a sum over its roots, ``RootSum(q, p -> sum_j A_j(p) binomial(k, j-1)
+  p^(k-j+1))``, exact for any degree and any coefficients (symbolic,
+  transcendental, complex) without solving ``q``.
+
+``form`` chooses (see :mod:`derivations._poles`).  When the pole structure
+depends on parameters the result is a ``Piecewise`` over every regime
+(:mod:`derivations._regimes`).  Constants such as ``exp(-1/2)`` are
+generators during the algebra (:mod:`derivations._constants`), so plants
+with time constants take milliseconds, not minutes.
 """
 
 from __future__ import annotations
@@ -17,10 +31,12 @@ from __future__ import annotations
 import sympy as sp
 
 from . import _checks
-from ._laurent import placeholder_roots, pole_coefficients, tidy
+from ._constants import abstract_constants
+from ._fraction import split_fraction
+from ._laurent import local_coefficients
 from ._regimes import by_pole_structure
 
-__all__ = ["inverse_z"]
+__all__ = ["inverse_z", "tidy"]
 
 
 def _binomial_poly(k: sp.Symbol, n: int) -> sp.Expr:
@@ -28,75 +44,151 @@ def _binomial_poly(k: sp.Symbol, n: int) -> sp.Expr:
     return sp.expand(sp.ff(k, n) / sp.factorial(n))
 
 
-def _angle(re: sp.Expr, im: sp.Expr) -> sp.Expr:
+def _angle(re: sp.Expr, im: sp.Expr, consts) -> sp.Expr:
     """Argument of ``re + i im`` for ``im > 0``, in (0, pi)."""
-    if re.is_zero:
+    sign = consts.sign(re)
+    if sign == 0:
         return sp.pi / 2
-    if re.is_positive:
+    if sign == 1:
         return sp.atan(sp.cancel(im / re))
-    if re.is_negative:
+    if sign == -1:
         return sp.pi + sp.atan(sp.cancel(im / re))
     return sp.atan2(im, re)
 
 
-def _sequence(args, lead, poles, z: sp.Symbol, k: sp.Symbol) -> sp.Expr:
-    roots, values = placeholder_roots(poles)
+def tidy(expr: sp.Expr) -> sp.Expr:
+    """Cheap, exact tidying of a coefficient (no numeric approximation)."""
+    expr = sp.cancel(expr)
+    if expr.has(sp.CRootOf):
+        return expr
+    if expr.has(sp.Pow):
+        expr = sp.radsimp(expr)
+    return sp.factor(expr) if expr.free_symbols else expr
+
+
+def _value_at(poly: sp.Poly, root: sp.Expr) -> sp.Expr:
+    """``poly(root)`` for a polynomial in P (the reduced coefficient)."""
+    return sp.Add(*(c * root**i for (i,), c in poly.terms()))
+
+
+def _real_imag_at(poly: sp.Poly, u: sp.Expr, v: sp.Expr) -> tuple[sp.Expr, sp.Expr]:
+    """Real and imaginary parts of ``poly(u + i v)`` for real u, v."""
+    re_sum, im_sum = [], []
+    for (i,), c in poly.terms():
+        for j in range(i + 1):  # binomial expansion of (u + i v)^i
+            term = c * sp.binomial(i, j) * u ** (i - j) * v**j * (-1) ** (j // 2)
+            (re_sum if j % 2 == 0 else im_sum).append(term)
+    return sp.Add(*re_sum), sp.Add(*im_sum)
+
+
+def _geometric(a: sp.Expr, root: sp.Expr, j: int, k: sp.Symbol) -> sp.Expr:
+    if root == 0:
+        return a * sp.KroneckerDelta(k, j - 1)
+    return a * _binomial_poly(k, j - 1) * root ** (k - j + 1)
+
+
+def _sequence(fraction, roots, k, consts) -> sp.Expr:
+    """``f(k)`` from the partial fractions of ``fraction`` = F(z)/z, one structure."""
+    field = _field(fraction)
+    P = sp.Dummy("p")
     terms = []
-    for index, root in enumerate(roots):
-        if root.conjugate:
-            continue  # folded into its partner's real form
-        pole = poles[root.pole_index]
-        taylor = pole_coefficients(
-            args[0], sp.Poly(args[1], z), lead, poles, roots, values, index, z, tidy
+    for index, ((q, m), how) in enumerate(zip(fraction.factors, roots)):
+        if how.summed:
+            # reduced (a polynomial in the root) for a few plain parameters; with
+            # constants as generators the modular inversion costs more than it saves
+            symbols = fraction.domain_symbols()
+            reduce = len(symbols) <= 2 and not (symbols & consts.symbols)
+            coeffs = local_coefficients(
+                fraction.numerator, fraction.lead, fraction.factors, index, P, field, reduce
+            )
+            body = sp.Add(
+                *(
+                    (sp.expand(c.as_expr()) if reduce else c)
+                    * _binomial_poly(k, j - 1)
+                    * P ** (k - j + 1)
+                    for j, c in enumerate(coeffs, start=1)
+                )
+            )
+            terms.append(sp.RootSum(sp.Poly(q.as_expr().subs(q.gen, P), P), sp.Lambda(P, body)))
+            continue
+        coeffs = local_coefficients(
+            fraction.numerator, fraction.lead, fraction.factors, index, P, field
         )
-        m = root.order
-        for j in range(1, m + 1):
-            re_a, im_a = taylor[m - j]  # coefficient of 1/(z - p)^j in F(z)/z
-            if pole.value.is_zero:
-                terms.append(re_a * sp.KroneckerDelta(k, j - 1))
-            elif pole.pair:
+        for root in how.real + how.complex:
+            for j, c in enumerate(coeffs, start=1):
+                terms.append(_geometric(tidy(_value_at(c, root)), root, j, k))
+        for u, v in how.pairs:
+            rho = sp.sqrt(u**2 + v**2)
+            phi = _angle(u, v, consts)
+            for j, c in enumerate(coeffs, start=1):
+                re_a, im_a = (tidy(x) for x in _real_imag_at(c, u, v))
                 shift = k - j + 1
-                rho = sp.sqrt(pole.re**2 + pole.im**2)
-                phi = _angle(pole.re, pole.im)
                 terms.append(
                     2
                     * _binomial_poly(k, j - 1)
                     * rho**shift
                     * (re_a * sp.cos(phi * shift) - im_a * sp.sin(phi * shift))
                 )
-            else:
-                terms.append(re_a * _binomial_poly(k, j - 1) * pole.value ** (k - j + 1))
     return sp.Add(*terms)
 
 
-def inverse_z(F, z, k):
+def _field(fraction):
+    dom = fraction.numerator.domain
+    for f, _ in fraction.factors:
+        dom = dom.unify(f.domain)
+    lead = sp.Poly(fraction.lead, fraction.var).domain
+    dom = dom.unify(lead)
+    return dom if dom.is_Field else dom.get_field()
+
+
+def has_complex_coefficients(fraction) -> bool:
+    """True if a coefficient is not real (holds I, or a constant that is not real)."""
+    polys = [fraction.numerator] + [f for f, _ in fraction.factors]
+    return any(p.domain.is_ZZ_I or p.domain.is_QQ_I or p.has(sp.I) for p in polys) or bool(
+        sp.sympify(fraction.lead).has(sp.I)
+    )
+
+
+def inverse_z(F, z, k, form="auto"):
     r"""Closed form of the sequence whose z-transform is the rational ``F(z)``.
 
     Parameters
     ----------
     F : Expr
         A proper rational function of ``z`` (``F(z) = sum_k f(k) z^{-k}``);
-        coefficients may hold symbols.
+        coefficients may hold parameters, constants such as ``exp(-1/2)``
+        or ``exp(-T/tau)``, and complex numbers.
     z : Symbol
         The transform variable.
     k : Symbol
         The sample index of the result (declare it ``integer=True,
         nonnegative=True`` for the tidiest output).
+    form : {"auto", "radicals", "roots"}
+        How each denominator factor's roots are written:
+        ``"radicals"`` explicitly (radicals, or ``CRootOf`` for numeric
+        rational factors of degree >= 3; refused for a factor of degree >= 3
+        with symbolic or transcendental coefficients); ``"roots"`` as a sum
+        over the roots of every factor of degree >= 2 (``RootSum``, no
+        solving, any degree); ``"auto"``: explicit for factors of degree
+        <= 2 and numeric rational factors up to degree 4, summed otherwise.
 
     Returns
     -------
     Expr
         ``f(k)``, valid for every integer ``k >= 0``: geometric, polynomial
         times geometric (repeated poles), ``rho^k (A cos k phi + B sin k phi)``
-        (complex pairs) and ``KroneckerDelta`` terms (poles at ``z = 0``).  If
-        the pole structure depends on symbols, a ``Piecewise`` over every
-        regime, with no ``nan`` or ``zoo`` at the boundaries.
+        (complex pairs of real inputs), ``RootSum`` terms, and
+        ``KroneckerDelta`` terms (poles at ``z = 0``).  If the pole structure
+        depends on parameters, a ``Piecewise`` over every regime, with no
+        ``nan`` or ``zoo`` at the boundaries.  Evaluate a ``RootSum`` at any
+        precision with :func:`derivations.evaluate_sequence`.
 
     Raises
     ------
     ValueError
         If ``F`` is not rational in ``z`` or is improper (no causal sequence
-        has an improper z-transform).
+        has an improper z-transform), if a regime's condition cannot be
+        solved (the message names it), or ``form="radicals"`` is impossible.
 
     Notes
     -----
@@ -111,28 +203,45 @@ def inverse_z(F, z, k):
     (1/2)**k
     >>> inverse_z(1 / (z - 1)**2, z, k)   # one-sample-delayed ramp, minus delta
     k + KroneckerDelta(0, k) - 1
+    >>> inverse_z(z / (z - sp.I), z, k)   # complex coefficients: i^k
+    I**k
     >>> g, T = sp.symbols('g T', positive=True)
     >>> f = inverse_z(g*T / (z**2 - z + g*T), z, k)
     >>> [c for _, c in f.args]
     [Eq(T, 1/(4*g)), T*g < 1/4, True]
+    >>> f = inverse_z(g*T / (z**3 - z**2 + g*T), z, k)   # two samples of delay: a cubic
+    >>> f.args[-1][0].has(sp.RootSum), f.args[0][1]
+    (True, Eq(T, 4/(27*g)))
     """
     z = _checks.as_symbol(z, "z")
     k = _checks.as_symbol(k, "k")
-    num, den = _checks.as_rational_function(_checks.exact(F, "F"), z, "F")
-    if num.is_zero:
+    if k == z:
+        raise ValueError(f"k must be a symbol other than z = {z}")
+    F = _checks.exact(F, "F")
+    if form not in ("auto", "radicals", "roots"):
+        raise ValueError(f"form must be 'auto', 'radicals' or 'roots', got {form!r}")
+    if k in F.free_symbols:
+        raise ValueError(f"F = {F} contains the sample index {k}")
+    (F,), restore = _checks.real_symbols([F], exclude={z})  # parameters are real
+    (F_abstract,), consts = abstract_constants([F], variables={z})
+    num, den = sp.fraction(sp.together(F_abstract))
+    if not (num.is_polynomial(z) and den.is_polynomial(z)):
+        raise ValueError(f"F = {F} is not a rational function of {z}")
+    fraction = split_fraction(num, den, z)
+    if fraction.numerator.is_zero:
         return sp.Integer(0)
-    if num.degree() > den.degree():
+    if fraction.numerator.degree() > fraction.degree:
         raise ValueError(
-            f"F = {F} is improper (numerator degree {num.degree()} > denominator "
-            f"degree {den.degree()} in {z}): it is not the z-transform of a causal sequence"
+            f"F = {F} is improper (numerator degree {fraction.numerator.degree()} > denominator "
+            f"degree {fraction.degree} in {z}): it is not the z-transform of a causal sequence"
         )
-    (numerator, denominator), restore = _checks.real_symbols(
-        [num.as_expr(), sp.expand(den.as_expr() * z)], exclude={z}
-    )
+    complex_coefficients = has_complex_coefficients(fraction)
+    over_z = split_fraction(fraction.numerator.as_expr(), fraction.denominator_expr() * z, z)
     result = by_pole_structure(
-        lambda args, lead, poles: _sequence(args, lead, poles, z, k),
-        [numerator, denominator],
-        lambda args: sp.Poly(args[1], z),
-        z,
+        lambda frac, roots: _sequence(frac, roots, k, consts),
+        over_z,
+        consts,
+        form=form,
+        complex_coefficients=complex_coefficients,
     )
-    return result.xreplace(restore.mapping)
+    return consts.restore(result).xreplace(restore.mapping)

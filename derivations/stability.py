@@ -17,12 +17,14 @@ formula ``Delta_{n-1} = (-1)^{n(n-1)/2} a_0^{n-1} prod_{i<j} (w_i + w_j)``).
 
 from __future__ import annotations
 
+import numbers
 from fractions import Fraction
 
 import mpmath
 import sympy as sp
 
 from . import _checks
+from ._constants import abstract_constants, certified_sign
 from .bilinear import bilinear
 from .jury import next_jury_row
 from .routh import hurwitz_matrix
@@ -55,37 +57,81 @@ def _jury_fraction(coeffs: list[Fraction]) -> bool:
     return True
 
 
+def _as_number(value, index: int) -> sp.Expr:
+    """One coefficient as an exact SymPy number (floats read as the decimals they print)."""
+    if isinstance(value, str) or not isinstance(value, (numbers.Number, sp.Basic)) or isinstance(
+        value, bool
+    ):
+        raise TypeError(
+            f"coefficients[{index}] must be a number or a SymPy number, got "
+            f"{type(value).__name__}: {value!r} (strings are never evaluated)"
+        )
+    number = _checks.exact(value, f"coefficients[{index}]")
+    if number.free_symbols:
+        raise ValueError(
+            f"coefficients[{index}] = {number} holds symbols; substitute numbers "
+            "(or use stable_interval for a parameter)"
+        )
+    return number
+
+
+def _schur_cohn(coeffs: list[sp.Expr]) -> bool:
+    """Schur--Cohn reduction with certified signs (any real or complex constants).
+
+    ``p(z) = a_n z^n + ... + a_0`` has all roots in ``|z| < 1`` iff
+    ``|a_0| < |a_n|`` and ``(conj(a_n) p(z) - a_0 p~(z))/z`` does, with
+    ``p~(z) = z^n conj(p(1/conj z))`` (Schur 1917; Jury's table is this
+    recursion for real coefficients).  A sign that cannot be proved
+    positive means a root on or outside the circle.
+    """
+    a = list(coeffs)  # highest power first
+    while len(a) > 1:
+        lead, last = a[0], a[-1]
+        margin = sp.expand(lead * sp.conjugate(lead) - last * sp.conjugate(last))
+        if certified_sign(margin) != 1:
+            return False
+        reflected = [sp.conjugate(c) for c in reversed(a)]
+        reduced = [sp.expand(sp.conjugate(lead) * x - last * y) for x, y in zip(a, reflected)]
+        a = reduced[:-1]  # the constant term cancels: divide by z
+    return True
+
+
 def is_schur_stable(coefficients) -> bool:
     """Whether all roots of the polynomial lie strictly inside the unit circle.
 
-    Rational coefficients are decided exactly (Jury test in ``Fraction``);
-    other real numbers through roots computed with 50 significant digits.
+    ``coefficients`` are numbers, highest power first: integers, fractions,
+    floats (read as the decimals they print), or exact SymPy numbers such as
+    ``exp(-1/2)`` or ``1 + I``.  Rational coefficients are decided by the Jury
+    test in exact ``Fraction`` arithmetic; others by the Schur--Cohn
+    recursion, each sign proved by interval arithmetic.  Strings are refused,
+    never evaluated.
 
     Examples
     --------
     >>> import sympy as sp
     >>> is_schur_stable([1, -1, sp.Rational(1, 2)]), is_schur_stable([1, -1, 1])
     (True, False)
+    >>> is_schur_stable([1, -1, sp.exp(-1)]), is_schur_stable([1, sp.I / 2])
+    (True, True)
     """
-    coefficients = [
-        sp.nsimplify(c) if isinstance(c, float) else sp.sympify(c) for c in coefficients
-    ]
-    if all(c.is_Rational for c in coefficients):
-        return _jury_fraction([Fraction(int(c.p), int(c.q)) for c in coefficients])
-    with mpmath.workdps(_DIGITS):
-        values = [mpmath.mpf(sp.N(c, _DIGITS)) for c in coefficients]
-        while values and values[0] == 0:
-            values = values[1:]
-        if len(values) <= 1:
-            return bool(values)
-        roots = mpmath.polyroots(values, maxsteps=400, extraprec=4 * _DIGITS)
-        return max(abs(r) for r in roots) < 1 - mpmath.mpf(10) ** (20 - _DIGITS)
+    if isinstance(coefficients, (str, bytes)) or not hasattr(coefficients, "__iter__"):
+        raise TypeError(
+            f"coefficients must be a sequence of numbers, got {type(coefficients).__name__}"
+        )
+    values = [_as_number(c, i) for i, c in enumerate(coefficients)]
+    while values and values[0] == 0:
+        values = values[1:]
+    if not values:
+        raise ValueError("the polynomial is zero: it has no roots to test")
+    if all(c.is_Rational for c in values):
+        return _jury_fraction([Fraction(int(c.p), int(c.q)) for c in values])
+    return _schur_cohn(values)
 
 
-def _scaling(poly: sp.Expr, z: sp.Symbol, param: sp.Symbol, others: list[sp.Symbol]):
+def _scaling(poly: sp.Expr, z: sp.Symbol, param: sp.Symbol, others: list[sp.Symbol], constants=()):
     """Monomial ``M`` of the other symbols with ``P(z, x/M)`` free of them, or None."""
     P = sp.Poly(poly, z, param, *others)
-    if P.free_symbols_in_domain:
+    if P.free_symbols_in_domain - set(constants):
         return None
     terms = P.terms()
     ref_k, ref_v = terms[0][0][1], terms[0][0][2:]
@@ -120,8 +166,48 @@ def _boundary_polynomials(P: sp.Expr, z: sp.Symbol, x: sp.Symbol) -> list[sp.Exp
     return [sp.expand(b) for b in boundaries]
 
 
-def _real_roots(expr: sp.Expr, x: sp.Symbol) -> list[sp.Expr]:
-    """Exact real roots of a polynomial in x (radicals up to degree 2, CRootOf above)."""
+def _certified_real_roots(f: sp.Poly, consts) -> list[sp.Expr]:
+    """Real roots of a factor with transcendental coefficients, to 40 digits, each proved.
+
+    mpmath finds all roots at 60 digits; a real one is kept when the factor
+    changes sign, in interval arithmetic, across ``r ± 10^-45`` -- so a real
+    root lies within 10^-45 of the returned 40-digit number.
+    """
+    values = [consts.restore(c) for c in f.all_coeffs()]
+    with mpmath.workdps(_DIGITS + 10):
+        coeffs = [mpmath.mpmathify(sp.N(c, _DIGITS + 30)) for c in values]
+        found = [mpmath.mpc(r) for r in mpmath.polyroots(coeffs, maxsteps=400, extraprec=8 * _DIGITS)]
+        real = [
+            sp.Rational(mpmath.nstr(r.real, _DIGITS, strip_zeros=False))
+            for r in found
+            if abs(r.imag) <= mpmath.mpf(10) ** -20 * max(1, abs(r.real))
+        ]
+    restored = sp.Add(*(c * _X**i for i, c in enumerate(reversed(values))))
+    roots = []
+    for centre in real:
+        eps = sp.Rational(1, 10**45) * max(1, abs(centre))
+        below = certified_sign(restored.subs(_X, centre - eps))
+        above = certified_sign(restored.subs(_X, centre + eps))
+        if below is None or above is None or below * above >= 0:
+            raise ValueError(
+                f"cannot certify the stability boundary near {sp.N(centre, 12)} "
+                f"(a root of {consts.restore(f.as_expr())} = 0 that may be repeated); "
+                "substitute simpler numbers"
+            )
+        roots.append(sp.Float(centre, 40))
+    return roots
+
+
+_X = sp.Dummy("x")
+
+
+def _real_roots(expr: sp.Expr, x: sp.Symbol, consts) -> list[sp.Expr]:
+    """Real roots of a boundary polynomial in x, exact where possible.
+
+    Factors of degree <= 2 give exact roots (rational functions and square
+    roots of the constants); rational factors of higher degree ``CRootOf``;
+    others certified 40-digit numbers (:func:`_certified_real_roots`).
+    """
     if not expr.has(x):
         return []
     roots = []
@@ -129,30 +215,43 @@ def _real_roots(expr: sp.Expr, x: sp.Symbol) -> list[sp.Expr]:
         f = sp.Poly(factor, x)
         if f.degree() < 1:
             continue
-        if f.degree() <= 2 or not (f.domain.is_ZZ or f.domain.is_QQ):
-            found = sp.roots(f, x)
-            if sum(found.values()) != f.degree():
+        if f.degree() == 1:
+            a, b = f.all_coeffs()
+            roots.append(sp.cancel(-b / a))
+        elif f.degree() == 2:
+            a, b, c = f.all_coeffs()
+            disc = sp.expand(b**2 - 4 * a * c)
+            sign = consts.sign(disc)
+            if sign is None:
                 raise ValueError(
-                    f"the stability boundary {factor} = 0 has no closed-form roots; "
-                    f"use rational coefficients"
+                    f"cannot decide the sign of the discriminant of the stability boundary "
+                    f"{consts.restore(factor)} = 0; substitute numbers for its symbols"
                 )
-            roots.extend(
-                r for r in found if abs(sp.im(sp.N(r, _DIGITS))) < sp.Float(10) ** (10 - _DIGITS)
-            )
-        else:
+            if sign >= 0:
+                root = sp.sqrt(disc)
+                roots += [(-b + root) / (2 * a), (-b - root) / (2 * a)]
+        elif f.domain.is_ZZ or f.domain.is_QQ:
             roots.extend(f.real_roots())
+        else:
+            roots.extend(_certified_real_roots(f, consts))
     return roots
 
 
-def _stable_set_in_x(P: sp.Expr, z: sp.Symbol, x: sp.Symbol) -> sp.Set:
+def _stable_set_in_x(P: sp.Expr, z: sp.Symbol, x: sp.Symbol, consts) -> sp.Set:
     def stable_at(value):
-        coeffs = sp.Poly(P.subs(x, value), z).all_coeffs()
+        coeffs = [consts.restore(c) for c in sp.Poly(P.subs(x, value), z).all_coeffs()]
         return any(c != 0 for c in coeffs) and is_schur_stable(coeffs)
 
+    boundaries = _boundary_polynomials(P, z, x)
+    lead_roots = set()
     candidates = {}
-    for b in _boundary_polynomials(P, z, x):
-        for r in _real_roots(b, x):
-            candidates[sp.N(r, _DIGITS)] = r
+    for position, b in enumerate(boundaries):
+        for r in _real_roots(b, x, consts):
+            value = consts.restore(r)
+            key = sp.N(value, _DIGITS)
+            candidates[key] = value
+            if position == 2:  # the leading coefficient: the degree drops there
+                lead_roots.add(key)
     keys = sorted(candidates)
     merged: list[tuple[sp.Float, sp.Expr]] = []
     for key in keys:  # drop duplicates that differ only in representation
@@ -176,8 +275,11 @@ def _stable_set_in_x(P: sp.Expr, z: sp.Symbol, x: sp.Symbol) -> sp.Set:
             pieces.append(
                 sp.Interval.open(lo if lo is not None else -sp.oo, hi if hi is not None else sp.oo)
             )
-    for _, value in merged:
-        if stable_at(value):
+    # on a root of P(1), P(-1) or the Hurwitz determinant a root lies on the unit
+    # circle (or two sum to zero in the w-plane): never stable.  Only where the
+    # leading coefficient vanishes can the lower-degree polynomial be stable.
+    for key, value in merged:
+        if key in lead_roots and not isinstance(value, sp.Float) and stable_at(value):
             pieces.append(sp.FiniteSet(value))
     return sp.Union(*pieces) if pieces else sp.S.EmptySet
 
@@ -240,21 +342,44 @@ def stable_interval(poly, z, param):
     """
     z = _checks.as_symbol(z, "z")
     param = _checks.as_symbol(param, "param")
+    if param == z:
+        raise ValueError(f"param must be a symbol other than z = {z}")
     P = _checks.as_polynomial(_checks.exact(poly, "poly"), z, "poly").as_expr()
+    if P.has(sp.I):
+        raise ValueError(
+            f"poly = {P} has complex coefficients; stable_interval needs real ones "
+            "(is_schur_stable decides a complex polynomial with numbers)"
+        )
+    try:
+        (P,), consts = abstract_constants([P], variables={z, param})
+    except ValueError as exc:
+        raise ValueError(
+            f"poly = {P} is not a polynomial in the parameter {param} (and in {z}): {exc}"
+        ) from None
     if not P.is_polynomial(param):
-        raise ValueError(f"poly = {P} is not a polynomial in the parameter {param}")
-    others = sorted(P.free_symbols - {z, param}, key=str)
+        raise ValueError(f"poly = {consts.restore(P)} is not a polynomial in the parameter {param}")
+    symbolic_constants = [v for v in consts.values.values() if v.free_symbols]
+    if symbolic_constants:
+        raise ValueError(
+            f"poly holds {symbolic_constants[0]}, a transcendental function of "
+            f"{', '.join(sorted(str(s) for s in symbolic_constants[0].free_symbols))}: the "
+            f"stable set of {param} then has no closed form this function can derive "
+            "(its boundaries are roots of equations in e^(-T/tau)); substitute numbers for "
+            "those symbols, e.g. .subs({T: 0.1, tau: 0.2})"
+        )
+    others = sorted(P.free_symbols - {z, param} - consts.symbols, key=str)
     x = sp.Dummy("x", real=True)
     if param not in P.free_symbols:
         if others:
-            raise ValueError(f"poly = {P} does not contain {param}; it depends on {others}")
-        return sp.S.Reals if is_schur_stable(sp.Poly(P, z).all_coeffs()) else sp.S.EmptySet
+            raise ValueError(f"poly = {consts.restore(P)} does not contain {param}; it depends on {others}")
+        coeffs = [consts.restore(c) for c in sp.Poly(P, z).all_coeffs()]
+        return sp.S.Reals if is_schur_stable(coeffs) else sp.S.EmptySet
     if others:
-        M = _scaling(P, z, param, others)
+        M = _scaling(P, z, param, others, consts.symbols)
         if M is None:
             raise ValueError(
-                f"poly = {P} depends on {', '.join(map(str, others))} other than through "
-                f"{param} times a monomial; substitute numbers for them"
+                f"poly = {consts.restore(P)} depends on {', '.join(map(str, others))} other than "
+                f"through {param} times a monomial; substitute numbers for them"
             )
         not_positive = [s for s in M.free_symbols if not s.is_positive]
         if not_positive:
@@ -267,9 +392,9 @@ def stable_interval(poly, z, param):
         Px = sp.expand(sp.cancel(Px / _common_monomial(sp.expand(Px), others)))
     else:
         M, Px = sp.Integer(1), P.subs(param, x)
-    if Px.free_symbols - {z, x}:
-        raise ValueError(f"poly = {P}: could not eliminate {others}")
-    return _scale_set(_stable_set_in_x(Px, z, x), 1 / M)
+    if Px.free_symbols - {z, x} - consts.symbols:
+        raise ValueError(f"poly = {consts.restore(P)}: could not eliminate {others}")
+    return _scale_set(_stable_set_in_x(Px, z, x, consts), 1 / M)
 
 
 def _common_monomial(expr: sp.Expr, symbols) -> sp.Expr:

@@ -10,7 +10,7 @@ from .inverse_z import inverse_z
 __all__ = ["step_response"]
 
 
-def step_response(H, z, k, r=1):
+def step_response(H, z, k, r=1, form="auto"):
     """Exact response ``y(k)`` of ``H(z)`` to the step ``r * 1(k)``.
 
     ``Y(z) = H(z) r z/(z - 1)`` inverted with :func:`inverse_z`, so the result
@@ -26,4 +26,4 @@ def step_response(H, z, k, r=1):
     z = _checks.as_symbol(z, "z")
     r = _checks.exact(r, "r")
     H = _checks.exact(H, "H")
-    return inverse_z(sp.cancel(H * r * z / (z - 1)), z, k)
+    return inverse_z(H * r * z / (z - 1), z, k, form=form)

@@ -8,7 +8,12 @@ residues of ``F(s) z / (z - e^{sT})`` at the poles of ``F`` (Ogata §2-4).  At a
 pole ``p`` of order ``m`` the residue is ``sum_j g_j h_{m-1-j}`` with ``g_j``
 the Taylor coefficients of ``(s-p)^m F(s)`` and
 ``h_n = T^n/n! (A d/dA)^n [z/(z - A)]`` at ``A = e^{pT}``.  A conjugate pair
-is added in one piece, so the result has real coefficients.
+is added in one piece, so the result has real coefficients; a plant with
+complex coefficients keeps every pole as it is.  The Laurent coefficients
+come from :mod:`derivations._laurent`, once per factor of the plant's
+denominator; while the pieces are summed, every constant (``exp(pT)``,
+``cos(vT)``, a ``CRootOf``) is a generator (:mod:`derivations._constants`),
+so numeric plants of order 6 take a second, not minutes.
 """
 
 from __future__ import annotations
@@ -16,8 +21,11 @@ from __future__ import annotations
 import sympy as sp
 
 from . import _checks
-from ._laurent import placeholder_roots, pole_coefficients, tidy
+from ._constants import abstract_constants
+from ._fraction import split_fraction
+from ._laurent import local_coefficients
 from ._regimes import by_pole_structure
+from .inverse_z import _field, _real_imag_at, _value_at, has_complex_coefficients
 
 __all__ = ["zoh_discretize"]
 
@@ -60,59 +68,82 @@ def _split_delay(G: sp.Expr, s: sp.Symbol, T: sp.Expr) -> tuple[sp.Expr, int]:
     return rational, samples
 
 
-def _pair_contribution(
-    numerator: sp.Expr, m: int, A: sp.Symbol, z: sp.Symbol, u: sp.Expr, v: sp.Expr, T: sp.Expr
-) -> tuple[sp.Expr, sp.Expr]:
+def _pair_contribution(numerator, m, A, z, E, C, S):
     """Real numerator and denominator of R_p + conj(R_p) for p = u + i v.
 
-    ``numerator`` is ``Np(z)`` of ``R_p = Np / (z - A)^m``, in the real
-    placeholders E = e^{uT}, C = cos(vT), S = sin(vT) and the imaginary unit.
+    ``numerator`` is ``Np(z)`` of ``R_p = Np / (z - A)^m`` with ``A = E (C +
+    i S)``; E = e^{uT}, C = cos(vT), S = sin(vT) are generators, and
+    ``C^2 + S^2 = 1`` is used to keep the result small.
     """
-    E, C, S = sp.Dummy("E", positive=True), sp.Dummy("C", real=True), sp.Dummy("S", real=True)
     a, a_bar = E * (C + sp.I * S), E * (C - sp.I * S)
     product = sp.expand(numerator.subs(A, a) * (z - a_bar) ** m)
     re_part = sp.expand(product + product.subs(sp.I, -sp.I))  # 2 Re, coefficientwise
     re_part = sp.Poly(re_part, S).rem(sp.Poly(S**2 + C**2 - 1, S)).as_expr()
-    values = {E: sp.exp(u * T), C: sp.cos(v * T), S: sp.sin(v * T)}
-    quadratic = z**2 - 2 * sp.exp(u * T) * sp.cos(v * T) * z + sp.exp(2 * u * T)
-    return sp.collect(sp.expand(re_part.subs(values)), z), quadratic**m
+    quadratic = z**2 - 2 * E * C * z + E**2
+    return sp.collect(sp.expand(re_part), z), quadratic**m
 
 
-def _zoh_strictly_proper(args, lead, poles, s, z, T):
-    """(1 - 1/z) Z[F(s)] for F = args[0]/args[1] with the given poles."""
-    numerator, denominator = args
-    roots, values = placeholder_roots(poles)
-    A = sp.Dummy("A")
-    pieces = []  # (numerator in z, denominator in z)
-    for index, root in enumerate(roots):
-        if root.conjugate:
-            continue
-        pole = poles[root.pole_index]
-        m = root.order
-        g = pole_coefficients(
-            numerator, sp.Poly(denominator, s), lead, poles, roots, values, index, s, tidy
+def _zoh_pieces(fraction, roots, z, T, consts):
+    """Pieces (numerator, denominator) of ``Z[F(s)]``, one per real root or pair."""
+    field = _field(fraction)
+    P, A = sp.Dummy("p"), sp.Dummy("A")
+    exponents = []
+    for how in roots:
+        if how.summed:
+            raise ValueError("summed")
+        exponents += [r * T for r in how.real + how.complex] + [u * T for u, _ in how.pairs]
+    consts.add_exponents([consts.restore(e) for e in exponents])
+    pieces = []
+    for index, ((_, m), how) in enumerate(zip(fraction.factors, roots)):
+        coeffs = local_coefficients(
+            fraction.numerator, fraction.lead, fraction.factors, index, P, field
         )
         kernels = _hold_kernels(A, z, T, m)
-        if pole.pair:
-            num = z * sp.Add(
-                *((g[j][0] + sp.I * g[j][1]) * kernels[m - 1 - j] * (z - A) ** j for j in range(m))
-            )
-            pieces.append(_pair_contribution(num, m, A, z, pole.re, pole.im, T))
-        else:
-            a = sp.exp(pole.value * T)
-            num = z * sp.Add(*(g[j][0] * kernels[m - 1 - j] * (z - A) ** j for j in range(m)))
-            pieces.append((sp.expand(num.subs(A, a)), (z - a) ** m))
-    total_num = sp.Add(*(n * sp.Mul(*(d for _, d in pieces if d is not den)) for n, den in pieces))
-    # multiply by (z - 1)/z: z divides every piece, and (z - 1)^m is one of them
+        for root in how.real + how.complex:
+            a = [consts.abstract(sp.expand(_value_at(c, root))) for c in coeffs]
+            value = consts.abstract(sp.exp(consts.restore(root) * T))
+            num = z * sp.Add(*(a[j - 1] * kernels[j - 1] * (z - A) ** (m - j) for j in range(1, m + 1)))
+            pieces.append((sp.expand(num.subs(A, value)), (z - value) ** m))
+        for u, v in how.pairs:
+            parts = [_real_imag_at(c, u, v) for c in coeffs]
+            a = [consts.abstract(sp.expand(re)) + sp.I * consts.abstract(sp.expand(im)) for re, im in parts]
+            num = z * sp.Add(*(a[j - 1] * kernels[j - 1] * (z - A) ** (m - j) for j in range(1, m + 1)))
+            u0, v0 = consts.restore(u), consts.restore(v)
+            E = consts.abstract(sp.exp(u0 * T))
+            C = consts.abstract(sp.cos(v0 * T))
+            S = consts.abstract(sp.sin(v0 * T))
+            pieces.append(_pair_contribution(num, m, A, z, E, C, S))
+    return pieces
+
+
+def _zoh_strictly_proper(fraction, roots, z, T, consts):
+    """(1 - 1/z) Z[F(s)]: numerator and denominator factors in z (generators kept)."""
+    pieces = _zoh_pieces(fraction, roots, z, T, consts)
+    total_num = sp.Add(
+        *(n * sp.Mul(*(d for _, d in pieces if d is not den)) for n, den in pieces)
+    )
+    # multiply by (z - 1)/z: z divides every piece; (z - 1) cancels against the
+    # pole of F at s = 0 when there is one (there is none if G(0) = 0)
     total_num = sp.expand(sp.cancel(total_num / z))
-    factors = []
+    factors, cancelled = [], False
     for _, d in pieces:
         base, power = d.as_base_exp()
-        if base == z - 1:
-            power -= 1
+        if base == z - 1 and not cancelled:
+            power, cancelled = power - 1, True
         if power:
             factors.append(base**power)
+    if not cancelled:
+        total_num = sp.expand(total_num * (z - 1))
     return total_num, factors
+
+
+def _symbolic_factor_error(fraction, consts) -> ValueError:
+    big = [consts.restore(f.as_expr()) for f, _ in fraction.factors if f.degree() >= 3]
+    return ValueError(
+        f"the plant's denominator has the factor {big[0] if big else '?'} of degree >= 3 "
+        "with symbolic or irrational coefficients: its poles have no closed form, so "
+        "neither has e^(pT); substitute rational numbers for its coefficients"
+    )
 
 
 def _tidy_coefficient(c: sp.Expr) -> sp.Expr:
@@ -203,18 +234,36 @@ def zoh_discretize(G, s, z, T, delay=0):
     remainder = sp.expand(num.as_expr() - feedthrough * den.as_expr())
 
     total_delay = delay + transport
-
-    def compute(args, lead, poles):
-        remainder, _, feedthrough = args
-        if sp.expand(remainder) == 0:
-            return feedthrough / z**total_delay
-        n, factors = _zoh_strictly_proper(args[:2], lead, poles, s, z, T)
-        return _assemble(n, factors, feedthrough, total_delay, z)
-
     (remainder, denominator, feedthrough), restore = _checks.real_symbols(
         [remainder, sp.expand(den.as_expr() * s), feedthrough], exclude={s}
     )
-    result = by_pole_structure(
-        compute, [remainder, denominator, feedthrough], lambda args: sp.Poly(args[1], s), s
+    (remainder, denominator, feedthrough), consts = abstract_constants(
+        [remainder, denominator, feedthrough], variables={s}
     )
+    if sp.expand(remainder) == 0:
+        return (consts.restore(feedthrough) / z**total_delay).xreplace(restore.mapping)
+    fraction = split_fraction(remainder, denominator, s)
+
+    def compute(frac, roots):
+        try:
+            n, factors = _zoh_strictly_proper(frac, roots, z, T, consts)
+        except ValueError as exc:
+            if str(exc) != "summed":
+                raise
+            raise _symbolic_factor_error(frac, consts) from None
+        return _assemble(n, factors, feedthrough, total_delay, z)
+
+    try:
+        result = by_pole_structure(
+            compute,
+            fraction,
+            consts,
+            form="auto",
+            complex_coefficients=has_complex_coefficients(fraction),
+        )
+    except ValueError as exc:
+        if "form='roots'" in str(exc):
+            raise _symbolic_factor_error(fraction, consts) from None
+        raise
+    result = consts.restore(result)
     return result.xreplace(restore.mapping)

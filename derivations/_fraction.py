@@ -1,0 +1,114 @@
+"""A rational function with its denominator kept as irreducible factors.
+
+Closed forms are built factor by factor, so the denominator is never
+expanded: ``(z^2 - 2 E C z + E^2)^4 (z - 1)`` stays a quadratic to the
+fourth power instead of becoming a degree-9 polynomial whose roots would
+have to be found again.  Common factors of numerator and denominator are
+cancelled factor by factor (exact division), so ``N/D`` is in lowest terms.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import sympy as sp
+
+__all__ = ["Fraction", "split_fraction"]
+
+
+@dataclass(frozen=True)
+class Fraction:
+    """``numerator / (lead * prod factor**multiplicity)``, factors monic in ``var``."""
+
+    numerator: sp.Poly
+    lead: sp.Expr
+    factors: tuple  # ((Poly, int), ...)
+    var: sp.Symbol
+
+    @property
+    def degree(self) -> int:
+        return sum(f.degree() * m for f, m in self.factors)
+
+    def denominator_expr(self) -> sp.Expr:
+        """The denominator as a product (never expanded)."""
+        return self.lead * sp.Mul(*(f.as_expr() ** m for f, m in self.factors))
+
+    def as_expr(self) -> sp.Expr:
+        return self.numerator.as_expr() / self.denominator_expr()
+
+    def domain_symbols(self) -> set:
+        syms = set(self.numerator.free_symbols) | set(getattr(self.lead, "free_symbols", ()))
+        for f, _ in self.factors:
+            syms |= f.free_symbols
+        return syms - {self.var}
+
+    def subs(self, mapping: dict) -> Fraction:
+        """Substitute values for parameters and split afresh (factors may change)."""
+        num = self.numerator.as_expr().subs(mapping)
+        den = sp.Mul(*(f.as_expr().subs(mapping) ** m for f, m in self.factors))
+        return split_fraction(num, den * sp.sympify(self.lead).subs(mapping), self.var)
+
+    def times(self, expr) -> Fraction:
+        """This fraction times a rational function ``expr`` of ``var`` (factors kept)."""
+        num, den = sp.fraction(sp.together(expr))
+        return split_fraction(self.numerator.as_expr() * num,
+                              self.denominator_expr() * den, self.var)
+
+
+def _monic_factors(expr, var):
+    """(constant, [(monic irreducible Poly, multiplicity)]) of a product, factor by factor."""
+    coeff, factors = sp.factor_list(expr, var)
+    out: dict = {}
+    for f, m in factors:
+        poly = sp.Poly(f, var)
+        if poly.degree() == 0:
+            coeff *= f**m
+            continue
+        lc = poly.LC()
+        coeff *= lc**m
+        monic = sp.Poly(sp.cancel(poly.as_expr() / lc), var)
+        key = monic.as_expr()
+        out[key] = (monic, out.get(key, (None, 0))[1] + m)
+    return coeff, list(out.values())
+
+
+def split_fraction(numerator, denominator, var) -> Fraction:
+    """Split ``numerator / denominator`` (polynomials in ``var``, any form) into a :class:`Fraction`.
+
+    The denominator is factored piece by piece (a power stays a power);
+    each denominator factor is divided out of the numerator as often as it
+    divides exactly.
+
+    >>> import sympy as sp
+    >>> z = sp.Symbol('z')
+    >>> F = split_fraction(z - 1, (z - 1)**2 * (z**2 + 1)**3, z)
+    >>> F.numerator.as_expr(), F.lead, [(f.as_expr(), m) for f, m in F.factors]
+    (1, 1, [(z - 1, 1), (z**2 + 1, 3)])
+    """
+    lead, factors = _monic_factors(denominator, var)
+    num = sp.Poly(sp.expand(numerator), var)
+    if num.is_zero:
+        return Fraction(num, sp.Integer(1), (), var)
+    field = _common_field(num, factors)
+    num = num.set_domain(field)
+    kept = []
+    for f, m in factors:
+        f_field = f.set_domain(field)
+        while m:
+            q, r = num.div(f_field)
+            if not r.is_zero:
+                break
+            num, m = q, m - 1
+        if m:
+            kept.append((f, m))
+    lead = sp.cancel(lead)
+    num_expr = sp.expand(num.as_expr())
+    # keep the numerator's coefficients free of the lead's denominators
+    return Fraction(sp.Poly(num_expr, var), lead, tuple(kept), var)
+
+
+def _common_field(num: sp.Poly, factors):
+    dom = num.domain
+    for f, _ in factors:
+        dom = dom.unify(f.domain)
+    return dom if dom.is_Field else dom.get_field()
