@@ -10,7 +10,9 @@ The package has three layers, each a folder:
   :func:`hurwitz_matrix`, :func:`hurwitz_minors`, :func:`hurwitz_conditions`
   (Routh--Hurwitz in w); :func:`stable_interval`, :func:`is_schur_stable`
   (the exact stable set); :func:`inverse_z`, :func:`step_response` (exact
-  sequences in real form); :func:`step_metrics` (rise and settling time,
+  sequences in real form, or as sums over roots), :func:`evaluate_sequence`
+  (their numbers at any precision); :func:`to_control`, :func:`from_control`
+  (python-control in both directions); :func:`step_metrics` (rise and settling time,
   overshoot of sampled data); :mod:`derivations.delay` (the report's loop
   with d samples of delay) and :mod:`derivations.ideal_loop` (numerics of
   that ideal loop against gT).  Modules whose names start with ``_`` are
@@ -30,10 +32,11 @@ Every name in ``__all__`` can be imported from ``derivations`` directly.
 
 from importlib import import_module as _import_module
 
-from .bilinear import bilinear
+from .bilinear import UnitCircleRootError, bilinear
 from .closed_loop import characteristic_polynomial, closed_loop, difference_equation
 from .inverse_z import inverse_z
 from .jury import jury_conditions, jury_table
+from .numeric import evaluate_sequence
 from .routh import hurwitz_conditions, hurwitz_matrix, hurwitz_minors, routh_array
 from .stability import is_schur_stable, stable_interval
 from .step import step_response
@@ -43,6 +46,8 @@ from .zoh import zoh_discretize
 _LAZY = {
     "DID_NOT_RISE": ".metrics",
     "DID_NOT_SETTLE": ".metrics",
+    "to_control": ".python_control",
+    "from_control": ".python_control",
     "StepMetrics": ".metrics",
     "step_metrics": ".metrics",
     "Estimate": ".lab.identification",
@@ -97,11 +102,14 @@ __all__ = [
     "ServoModel",
     "SimulatedRun",
     "StepMetrics",
+    "UnitCircleRootError",
     "bilinear",
     "bundled_runs",
     "characteristic_polynomial",
     "closed_loop",
     "difference_equation",
+    "evaluate_sequence",
+    "from_control",
     "hurwitz_conditions",
     "hurwitz_matrix",
     "hurwitz_minors",
@@ -119,5 +127,6 @@ __all__ = [
     "stable_interval",
     "step_metrics",
     "step_response",
+    "to_control",
     "zoh_discretize",
 ]

@@ -49,7 +49,13 @@ class Constants:
         sym = self._by_value.get(value)
         if sym is None:
             kwargs = {}
-            if value.is_positive:
+            if isinstance(value, sp.exp):  # decided structurally: no numeric evaluation
+                if value.args[0].is_extended_real:
+                    kwargs["positive"] = True
+            elif value.has(sp.CRootOf):
+                if value.is_extended_real:
+                    kwargs["real"] = True
+            elif value.is_positive:
                 kwargs["positive"] = True
             elif value.is_real:
                 kwargs["real"] = True
@@ -218,7 +224,8 @@ _MAX_POWER = 3
 def _small_combination(c, basis):
     """``{i: n}`` with ``c = sum n * basis[i]``, small integers n, or None.
 
-    One generator to a power up to 3, or two generators to powers up to 2:
+    One generator to a power up to 3, or two generators to powers up to 2,
+    positive powers only (so that expressions stay polynomials in them):
     ``exp(-1)`` is then a new generator beside ``exp(-1/10)`` (not its tenth
     power), and ``exp(-11/10)`` their product.  Relations between
     generators that this leaves out are never needed: every decision that
@@ -226,23 +233,25 @@ def _small_combination(c, basis):
     """
     for i, b in enumerate(basis):
         n = c / b
-        if n.is_Integer and 1 <= abs(n) <= _MAX_POWER:
+        if n.is_Integer and 1 <= n <= _MAX_POWER:
             return {i: int(n)}
     for i, b1 in enumerate(basis):
         for j in range(i + 1, len(basis)):
             b2 = basis[j]
-            for n1 in (1, -1, 2, -2):
+            for n1 in (1, 2):
                 n2 = (c - n1 * b1) / b2
-                if n2.is_Integer and 1 <= abs(n2) <= 2:
+                if n2.is_Integer and 1 <= n2 <= 2:
                     return {i: n1, j: int(n2)}
     return None
 
 
 def _restore(expr, values):
     if isinstance(expr, sp.RootSum):
-        poly = sp.Poly(_restore(expr.poly.as_expr(), values), expr.poly.gen)
+        poly = sp.Poly(sp.expand(_restore(expr.poly.as_expr(), values)), expr.poly.gen)
         fun = expr.fun
-        return sp.RootSum._new(poly, sp.Lambda(fun.variables, _restore(fun.expr, values)), expr.auto)
+        return sp.RootSum._new(
+            poly, sp.Lambda(fun.variables, _restore(fun.expr, values)), expr.auto
+        )
     if not expr.args:
         return values.get(expr, expr)
     if not (expr.free_symbols & set(values)):

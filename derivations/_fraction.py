@@ -51,8 +51,9 @@ class Fraction:
     def times(self, expr) -> Fraction:
         """This fraction times a rational function ``expr`` of ``var`` (factors kept)."""
         num, den = sp.fraction(sp.together(expr))
-        return split_fraction(self.numerator.as_expr() * num,
-                              self.denominator_expr() * den, self.var)
+        return split_fraction(
+            self.numerator.as_expr() * num, self.denominator_expr() * den, self.var
+        )
 
 
 def _monic_factors(expr, var):

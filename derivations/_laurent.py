@@ -50,12 +50,16 @@ def _quotient_taylor(q: sp.Poly, P: sp.Symbol, order: int, modulus: sp.Poly, fie
     # synthetic division: c_0 = a_0, c_i = a_i + P c_{i-1}; Q = sum c_i x^(n-1-i)
     c = [sp.Poly(a[0], P, domain=field)]
     for i in range(1, n):
-        c.append(_reduce(sp.Poly(a[i], P, domain=field) + c[-1] * sp.Poly(P, P, domain=field), modulus))
+        c.append(
+            _reduce(sp.Poly(a[i], P, domain=field) + c[-1] * sp.Poly(P, P, domain=field), modulus)
+        )
     out = []
     for r in range(order):
         total = sp.Poly(0, P, domain=field)
         for i, ci in enumerate(c):
-            power = n - 1 - i  # x^power; its r-th Taylor coefficient at P is binom(power, r) P^(power-r)
+            power = (
+                n - 1 - i
+            )  # x^power; its r-th Taylor coefficient at P is binom(power, r) P^(power-r)
             if power >= r:
                 term = ci * sp.Poly(sp.binomial(power, r) * P ** (power - r), P, domain=field)
                 total += term
@@ -84,8 +88,9 @@ def _series_inverse(a, order, modulus):
     return out
 
 
-def local_coefficients(numerator: sp.Poly, lead, factors, index: int, P: sp.Symbol, field,
-                       reduce: bool = True):
+def local_coefficients(
+    numerator: sp.Poly, lead, factors, index: int, P: sp.Symbol, field, reduce: bool = True
+):
     """``[a_1, ..., a_m]`` at the roots of ``factors[index]``, as polynomials in ``P``.
 
     Parameters

@@ -81,7 +81,10 @@ def _solve(equation: sp.Expr, consts, prefer: Sequence[sp.Symbol]):
         )
     order = [s for s in prefer if s in params] + sorted(params - set(prefer), key=str)
     for sym in order:
-        if not equation.is_polynomial(sym) or not 1 <= sp.degree(equation, sym) <= _MAX_SOLVE_DEGREE:
+        if (
+            not equation.is_polynomial(sym)
+            or not 1 <= sp.degree(equation, sym) <= _MAX_SOLVE_DEGREE
+        ):
             continue
         try:
             solutions = sp.solve(equation, sym)

@@ -16,13 +16,22 @@ import sympy as sp
 
 from . import _checks
 
-__all__ = ["bilinear", "MAPPINGS"]
+__all__ = ["bilinear", "MAPPINGS", "UnitCircleRootError"]
 
 #: name -> (z as a function of w, the factor that clears the denominators)
 MAPPINGS = {
     "standard": (lambda w: (1 + w) / (1 - w), lambda w: 1 - w),
     "report": (lambda w: (w + 1) / (w - 1), lambda w: w - 1),
 }
+
+
+class UnitCircleRootError(ValueError):
+    """The polynomial has a root at z = -1 (standard map) or z = 1 (the report's map).
+
+    That root is sent to w = infinity, so the w-plane polynomial loses a
+    degree and a Routh--Hurwitz test of what is left would not see it.  The
+    polynomial is not Schur-stable.
+    """
 
 
 def bilinear(poly, z, w, mapping="standard"):
@@ -37,6 +46,15 @@ def bilinear(poly, z, w, mapping="standard"):
         ``"standard"``: ``z = (1 + w)/(1 - w)`` (the w-transformation with
         T/2 scaled out); ``"report"``: ``z = (w + 1)/(w - 1)``, Ogata's §4-3
         form and the seed report's eq. (7).
+
+    Raises
+    ------
+    UnitCircleRootError
+        If the map's pole (z = -1 standard, z = 1 report) is a root of
+        ``poly``: the w-polynomial would lose a degree and hide a root on the
+        unit circle.  With parameters the degree drops only on the set
+        where ``P(-1)`` (``P(1)``) vanishes, which the w-plane conditions
+        already exclude (their leading coefficient must be positive).
 
     Examples
     --------
@@ -53,4 +71,11 @@ def bilinear(poly, z, w, mapping="standard"):
         raise ValueError(f"poly already contains the w-plane variable {w}")
     z_of_w, clear = MAPPINGS[mapping]
     n = p.degree()
+    pole = -1 if mapping == "standard" else 1
+    if sp.expand(p.eval(pole)) == 0:
+        raise UnitCircleRootError(
+            f"poly = {p.as_expr()} has the root {z} = {pole} on the unit circle "
+            f"(P({pole}) = 0): it is not Schur-stable, and its w-plane image under the "
+            f"{mapping} map would lose a degree and hide that root from Routh-Hurwitz"
+        )
     return sp.expand(sp.cancel(p.as_expr().subs(z, z_of_w(w)) * clear(w) ** n))

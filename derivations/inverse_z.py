@@ -92,7 +92,7 @@ def _sequence(fraction, roots, k, consts) -> sp.Expr:
     field = _field(fraction)
     P = sp.Dummy("p")
     terms = []
-    for index, ((q, m), how) in enumerate(zip(fraction.factors, roots)):
+    for index, ((q, _), how) in enumerate(zip(fraction.factors, roots)):
         if how.summed:
             # reduced (a polynomial in the root) for a few plain parameters; with
             # constants as generators the modular inversion costs more than it saves

@@ -28,7 +28,9 @@ _GUARD = 20  # extra decimal digits for the roots and the summation
 
 
 def _roots(poly: sp.Poly, dps: int) -> list:
-    coeffs = [mpmath.mpmathify(complex(0) if c == 0 else sp.N(c, dps + _GUARD)) for c in poly.all_coeffs()]
+    coeffs = [
+        mpmath.mpmathify(complex(0) if c == 0 else sp.N(c, dps + _GUARD)) for c in poly.all_coeffs()
+    ]
     roots, error = mpmath.polyroots(coeffs, maxsteps=400, extraprec=4 * (dps + _GUARD), error=True)
     if error > mpmath.mpf(10) ** (-(dps + _GUARD // 2)):
         raise ArithmeticError(
@@ -86,7 +88,9 @@ def evaluate_sequence(f, k, samples, dps: int = 30, subs: dict | None = None) ->
     outer = f.xreplace(placeholders)
     others = outer.free_symbols - {k} - set(placeholders.values())
     for node in placeholders:
-        others |= (node.poly.free_symbols - {node.poly.gen}) | (node.fun.expr.free_symbols - {k, node.fun.variables[0]})
+        others |= (node.poly.free_symbols - {node.poly.gen}) | (
+            node.fun.expr.free_symbols - {k, node.fun.variables[0]}
+        )
     if others:
         raise ValueError(
             f"f depends on {', '.join(sorted(map(str, others)))} besides {k}; give their values in subs"

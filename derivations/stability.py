@@ -59,8 +59,10 @@ def _jury_fraction(coeffs: list[Fraction]) -> bool:
 
 def _as_number(value, index: int) -> sp.Expr:
     """One coefficient as an exact SymPy number (floats read as the decimals they print)."""
-    if isinstance(value, str) or not isinstance(value, (numbers.Number, sp.Basic)) or isinstance(
-        value, bool
+    if (
+        isinstance(value, str)
+        or not isinstance(value, (numbers.Number, sp.Basic))
+        or isinstance(value, bool)
     ):
         raise TypeError(
             f"coefficients[{index}] must be a number or a SymPy number, got "
@@ -157,7 +159,7 @@ def _boundary_polynomials(P: sp.Expr, z: sp.Symbol, x: sp.Symbol) -> list[sp.Exp
     poly = sp.Poly(P, z)
     n = poly.degree()
     boundaries = [poly.eval(1), poly.eval(-1), poly.LC()]
-    if n >= 2:
+    if n >= 2 and sp.expand(poly.eval(-1)) != 0:  # else never stable: a root at z = -1
         w = sp.Dummy("w")
         Q = bilinear(P, z, w)
         if sp.Poly(Q, w).degree() == n:
@@ -176,7 +178,9 @@ def _certified_real_roots(f: sp.Poly, consts) -> list[sp.Expr]:
     values = [consts.restore(c) for c in f.all_coeffs()]
     with mpmath.workdps(_DIGITS + 10):
         coeffs = [mpmath.mpmathify(sp.N(c, _DIGITS + 30)) for c in values]
-        found = [mpmath.mpc(r) for r in mpmath.polyroots(coeffs, maxsteps=400, extraprec=8 * _DIGITS)]
+        found = [
+            mpmath.mpc(r) for r in mpmath.polyroots(coeffs, maxsteps=400, extraprec=8 * _DIGITS)
+        ]
         real = [
             sp.Rational(mpmath.nstr(r.real, _DIGITS, strip_zeros=False))
             for r in found
@@ -371,7 +375,9 @@ def stable_interval(poly, z, param):
     x = sp.Dummy("x", real=True)
     if param not in P.free_symbols:
         if others:
-            raise ValueError(f"poly = {consts.restore(P)} does not contain {param}; it depends on {others}")
+            raise ValueError(
+                f"poly = {consts.restore(P)} does not contain {param}; it depends on {others}"
+            )
         coeffs = [consts.restore(c) for c in sp.Poly(P, z).all_coeffs()]
         return sp.S.Reals if is_schur_stable(coeffs) else sp.S.EmptySet
     if others:

@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-import sympy as sp
-
 from . import _checks
 from .inverse_z import inverse_z
 

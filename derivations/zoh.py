@@ -68,73 +68,144 @@ def _split_delay(G: sp.Expr, s: sp.Symbol, T: sp.Expr) -> tuple[sp.Expr, int]:
     return rational, samples
 
 
-def _pair_contribution(numerator, m, A, z, E, C, S):
-    """Real numerator and denominator of R_p + conj(R_p) for p = u + i v.
+def _to_poly(expr, gens, J, domain) -> sp.Poly:
+    """``expr`` as a polynomial in ``gens`` over ``domain``, with ``I`` written as the generator J."""
+    return sp.Poly(sp.sympify(expr).xreplace({sp.I: J}), *gens, domain=domain)
 
-    ``numerator`` is ``Np(z)`` of ``R_p = Np / (z - A)^m`` with ``A = E (C +
-    i S)``; E = e^{uT}, C = cos(vT), S = sin(vT) are generators, and
-    ``C^2 + S^2 = 1`` is used to keep the result small.
+
+def _reduce_i(p: sp.Poly, i_squared: sp.Poly) -> sp.Poly:
+    """``p`` modulo J^2 + 1 (J, the imaginary unit, is the first generator)."""
+    return p.rem(i_squared) if p.degree(0) >= 2 else p
+
+
+def _piece_numerator(a, m, value, kernels, gens, J, i_squared):
+    """``z sum_j a_j Q_{j-1}(value, z) (z - value)^{m-j}`` as a polynomial (J for i)."""
+    z, domain = gens[1], i_squared.domain
+    A_value = _to_poly(value, gens, J, domain)
+    z_poly = sp.Poly(z, *gens, domain=domain)
+    total = sp.Poly(0, *gens, domain=domain)
+    for j in range(1, m + 1):
+        kernel = sp.Poly(0, *gens, domain=domain)
+        for (pa, pz), c in kernels[j - 1].terms():
+            kernel += _reduce_i(A_value**pa, i_squared) * z_poly**pz * c
+        term = _to_poly(a[j - 1], gens, J, domain) * _reduce_i(kernel, i_squared)
+        if m - j:
+            term *= _reduce_i((z_poly - A_value) ** (m - j), i_squared)
+        total += _reduce_i(term, i_squared)
+    return _reduce_i(total * z_poly, i_squared)
+
+
+def _zoh_strictly_proper(fraction, roots, z, T, consts):
+    """(1 - 1/z) Z[F(s)]: numerator (a Poly in z and the generators) and denominator factors.
+
+    Pieces are summed in polynomial arithmetic over Q, the generators as
+    variables and the imaginary unit as a variable J reduced by J^2 = -1:
+    far faster than expanding expressions.  A conjugate pair contributes
+    ``2 Re[N_p(z) (z - conj a)^m] / (z^2 - 2 E C z + E^2)^m`` with
+    ``a = E (C + i S)``, reduced by ``S^2 = 1 - C^2``.
     """
-    a, a_bar = E * (C + sp.I * S), E * (C - sp.I * S)
-    product = sp.expand(numerator.subs(A, a) * (z - a_bar) ** m)
-    re_part = sp.expand(product + product.subs(sp.I, -sp.I))  # 2 Re, coefficientwise
-    re_part = sp.Poly(re_part, S).rem(sp.Poly(S**2 + C**2 - 1, S)).as_expr()
-    quadratic = z**2 - 2 * E * C * z + E**2
-    return sp.collect(sp.expand(re_part), z), quadratic**m
-
-
-def _zoh_pieces(fraction, roots, z, T, consts):
-    """Pieces (numerator, denominator) of ``Z[F(s)]``, one per real root or pair."""
     field = _field(fraction)
-    P, A = sp.Dummy("p"), sp.Dummy("A")
+    P = sp.Dummy("p")
     exponents = []
     for how in roots:
         if how.summed:
             raise ValueError("summed")
         exponents += [r * T for r in how.real + how.complex] + [u * T for u, _ in how.pairs]
     consts.add_exponents([consts.restore(e) for e in exponents])
-    pieces = []
+    items = []  # (a_j list, value of e^{pT}, m, (E, C, S) for a pair or None)
     for index, ((_, m), how) in enumerate(zip(fraction.factors, roots)):
         coeffs = local_coefficients(
             fraction.numerator, fraction.lead, fraction.factors, index, P, field
         )
-        kernels = _hold_kernels(A, z, T, m)
         for root in how.real + how.complex:
             a = [consts.abstract(sp.expand(_value_at(c, root))) for c in coeffs]
-            value = consts.abstract(sp.exp(consts.restore(root) * T))
-            num = z * sp.Add(*(a[j - 1] * kernels[j - 1] * (z - A) ** (m - j) for j in range(1, m + 1)))
-            pieces.append((sp.expand(num.subs(A, value)), (z - value) ** m))
+            items.append((a, consts.abstract(sp.exp(consts.restore(root) * T)), m, None))
         for u, v in how.pairs:
-            parts = [_real_imag_at(c, u, v) for c in coeffs]
-            a = [consts.abstract(sp.expand(re)) + sp.I * consts.abstract(sp.expand(im)) for re, im in parts]
-            num = z * sp.Add(*(a[j - 1] * kernels[j - 1] * (z - A) ** (m - j) for j in range(1, m + 1)))
+            a = [
+                consts.abstract(sp.expand(re)) + sp.I * consts.abstract(sp.expand(im))
+                for re, im in (_real_imag_at(c, u, v) for c in coeffs)
+            ]
             u0, v0 = consts.restore(u), consts.restore(v)
             E = consts.abstract(sp.exp(u0 * T))
             C = consts.abstract(sp.cos(v0 * T))
             S = consts.abstract(sp.sin(v0 * T))
-            pieces.append(_pair_contribution(num, m, A, z, E, C, S))
-    return pieces
+            items.append((a, E * (C + sp.I * S), m, (E, C, S)))
+    J = sp.Dummy("J")
+    symbols = set()
+    for a, value, _, _ in items:
+        for e in [*a, value]:
+            symbols |= sp.sympify(e).free_symbols
+    symbols |= sp.sympify(T).free_symbols
+    symbols -= {z}
+    # generators are ring variables (fast); parameters live in the coefficient
+    # field, since residues divide by them -- and so do generators if they must
+    generators = sorted(symbols & consts.symbols, key=str)
+    params = sorted(symbols - consts.symbols, key=str)
+    try:
+        return _sum_pieces(items, z, T, J, generators, params)
+    except sp.PolynomialError:
+        return _sum_pieces(items, z, T, J, [], generators + params)
 
 
-def _zoh_strictly_proper(fraction, roots, z, T, consts):
-    """(1 - 1/z) Z[F(s)]: numerator and denominator factors in z (generators kept)."""
-    pieces = _zoh_pieces(fraction, roots, z, T, consts)
-    total_num = sp.Add(
-        *(n * sp.Mul(*(d for _, d in pieces if d is not den)) for n, den in pieces)
-    )
+def _sum_pieces(items, z, T, J, generators, params):
+    domain = sp.QQ.frac_field(*params) if params else sp.QQ
+    gens = [J, z] + generators
+    A = sp.Dummy("A")
+    i_squared = sp.Poly(J**2 + 1, *gens, domain=domain)
+    kernels = {m: [sp.Poly(k, A, z) for k in _hold_kernels(A, z, T, m)] for _, _, m, _ in items}
+    z_poly = sp.Poly(z, *gens, domain=domain)
+    pieces = []  # (numerator Poly, denominator Poly, base expression, power)
+    for a, value, m, pair in items:
+        if pair is None:
+            num = _piece_numerator(a, m, value, kernels[m], gens, J, i_squared)
+            base = _to_poly(z - value, gens, J, domain)
+            pieces.append((num, _reduce_i(base**m, i_squared), z - value, m))
+            continue
+        E, C, S = pair
+        conj = _to_poly(z - E * (C - sp.I * S), gens, J, domain) ** m
+        product = _piece_numerator(a, m, value, kernels[m], gens, J, i_squared) * conj
+        real = 2 * _reduce_i(product, i_squared).eval(J, 0)  # 2 Re: the J-free part
+        if S in real.gens and C in real.gens:  # reduce by S^2 = 1 - C^2
+            order = [S] + [g for g in real.gens if g != S]
+            real = sp.Poly(real.as_expr(), *order, domain=domain)
+            real = real.rem(sp.Poly(S**2 + C**2 - 1, *order, domain=domain))
+        quadratic = z**2 - 2 * E * C * z + E**2
+        num = _to_poly(real.as_expr(), gens, J, domain)
+        pieces.append((num, _to_poly(quadratic, gens, J, domain) ** m, quadratic, m))
+    total = sp.Poly(0, *gens, domain=domain)
+    for i, (num, _, _, _) in enumerate(pieces):
+        term = num
+        for j, (_, den, _, _) in enumerate(pieces):
+            if j != i:
+                term *= den
+        total += term
     # multiply by (z - 1)/z: z divides every piece; (z - 1) cancels against the
     # pole of F at s = 0 when there is one (there is none if G(0) = 0)
-    total_num = sp.expand(sp.cancel(total_num / z))
+    total = total.exquo(z_poly)
     factors, cancelled = [], False
-    for _, d in pieces:
-        base, power = d.as_base_exp()
+    for _, _, base, power in pieces:
         if base == z - 1 and not cancelled:
             power, cancelled = power - 1, True
         if power:
             factors.append(base**power)
     if not cancelled:
-        total_num = sp.expand(total_num * (z - 1))
-    return total_num, factors
+        total *= z_poly - 1
+    return _coefficients_in_z(total, J, z), factors
+
+
+def _coefficients_in_z(total: sp.Poly, J, z) -> dict:
+    """``{power of z: coefficient expression}`` of the summed numerator (J -> I)."""
+    gens = total.gens
+    iz = gens.index(z)
+    groups: dict = {}
+    for monom, c in total.terms():
+        groups.setdefault(monom[iz], {})[monom[:iz] + monom[iz + 1 :]] = c
+    rest = gens[:iz] + gens[iz + 1 :]
+    out = {}
+    for power, terms in groups.items():
+        coefficient = sp.Poly.from_dict(terms, *rest, domain=total.domain)
+        out[power] = (coefficient, coefficient.as_expr().xreplace({J: sp.I}))
+    return out
 
 
 def _symbolic_factor_error(fraction, consts) -> ValueError:
@@ -146,25 +217,40 @@ def _symbolic_factor_error(fraction, consts) -> ValueError:
     )
 
 
+#: coefficients with more terms than this are left expanded: factoring them
+#: costs seconds and does not make them readable
+_FACTOR_LIMIT = 60
+
+
 def _tidy_coefficient(c: sp.Expr) -> sp.Expr:
     c = sp.powsimp(sp.expand(c))
     return sp.factor(c) if c.free_symbols else c
 
 
 def _assemble(
-    num: sp.Expr, den_factors: list[sp.Expr], feedthrough: sp.Expr, delay: int, z: sp.Symbol
+    num: dict, den_factors: list[sp.Expr], feedthrough: sp.Expr, delay: int, z: sp.Symbol
 ) -> sp.Expr:
     """``(feedthrough + num/den) / z^delay`` with a factored, monic denominator.
 
-    ``den_factors`` are monic in z; the numerator is collected in z with each
-    coefficient tidied, so e.g. ``K/(s(tau s + 1))`` reads
-    ``(c1 z + c0) / ((z - 1)(z - e^{-T/tau}))``.
+    ``num`` maps powers of z to (Poly, expression) coefficients; the
+    denominator factors are monic in z.  Small coefficients are tidied
+    (factored), so e.g. ``K/(s(tau s + 1))`` reads
+    ``(c1 z + c0) / ((z - 1)(z - e^{-T/tau}))``; long ones stay expanded.
     """
     den = sp.Mul(*den_factors)
-    num = sp.Poly(sp.expand(num + feedthrough * sp.expand(den)), z)
-    if num.is_zero:
+    coefficients = {power: expr for power, (_, expr) in num.items()}
+    if feedthrough != 0:
+        for (power,), c in sp.Poly(den, z).terms():
+            coefficients[power] = coefficients.get(power, 0) + feedthrough * c
+    sizes = {power: len(poly.terms()) for power, (poly, _) in num.items()}
+    numerator = sp.Add(
+        *(
+            (_tidy_coefficient(c) if sizes.get(power, 0) <= _FACTOR_LIMIT else c) * z**power
+            for power, c in coefficients.items()
+        )
+    )
+    if numerator == 0:
         return sp.Integer(0)
-    numerator = sp.Add(*(_tidy_coefficient(c) * z**i for (i,), c in num.terms()))
     return numerator / (den * z**delay)
 
 
@@ -258,7 +344,7 @@ def zoh_discretize(G, s, z, T, delay=0):
             compute,
             fraction,
             consts,
-            form="auto",
+            form="radicals",  # e^{pT} needs every pole explicitly (CRootOf at worst)
             complex_coefficients=has_complex_coefficients(fraction),
         )
     except ValueError as exc:
