@@ -78,4 +78,11 @@ def bilinear(poly, z, w, mapping="standard"):
             f"(P({pole}) = 0): it is not Schur-stable, and its w-plane image under the "
             f"{mapping} map would lose a degree and hide that root from Routh-Hurwitz"
         )
-    return sp.expand(sp.cancel(p.as_expr().subs(z, z_of_w(w)) * clear(w) ** n))
+    # sum_i a_i (num)^i (den)^(n-i), in polynomial arithmetic (no rational expansion)
+    num_w, den_w = sp.fraction(z_of_w(w))
+    num_p, den_p = sp.Poly(num_w, w), sp.Poly(den_w, w)
+    sign = sp.Poly(clear(w), w).exquo(den_p)  # clear(w) = +-den(w)
+    total = sp.Poly(0, w, domain=p.domain)
+    for (i,), a in p.terms():
+        total += (num_p**i * den_p ** (n - i)).set_domain(p.domain) * a
+    return sp.expand((total * sign**n).as_expr())

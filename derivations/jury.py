@@ -23,6 +23,11 @@ __all__ = ["jury_table", "jury_conditions", "next_jury_row"]
 def _descending(poly, z, name="poly"):
     p = _checks.as_polynomial(_checks.exact(poly, name), z, name)
     coeffs = p.all_coeffs()  # a_0 ... a_n
+    if any(c.has(sp.I) or c.is_extended_real is False for c in coeffs):
+        raise ValueError(
+            f"{name} = {p.as_expr()} has complex coefficients: Jury's conditions are for real "
+            "ones; is_schur_stable decides a complex polynomial with numbers (Schur-Cohn)"
+        )
     lead = coeffs[0]
     if lead.is_negative:
         coeffs = [-c for c in coeffs]

@@ -24,7 +24,8 @@ import mpmath
 import sympy as sp
 
 from . import _checks
-from ._constants import abstract_constants, certified_sign
+from ._constants import _interval, _Unsupported, abstract_constants, certified_sign
+from ._symbolic_stability import symbolic_stable_set
 from .bilinear import bilinear
 from .jury import next_jury_row
 from .routh import hurwitz_matrix
@@ -98,6 +99,46 @@ def _schur_cohn(coeffs: list[sp.Expr]) -> bool:
     return True
 
 
+def _interval_schur(coeffs: list[sp.Expr]) -> bool | None:
+    """Schur--Cohn (= Jury) for real constant coefficients, in interval arithmetic.
+
+    Each coefficient is enclosed in an interval (mpmath ``iv``) and the
+    reduction runs on the enclosures, so every margin ``a_n^2 - a_0^2`` is
+    enclosed too: the answer is proved when each margin's enclosure is
+    positive (stable) or one is negative (not stable).  The precision is
+    doubled from 128 up to 2048 bits; None if still undecided (a root
+    within about 10^-600 of the circle) or if a constant cannot be enclosed.
+    """
+    iv = mpmath.iv
+    saved = iv.prec
+    bits = 128
+    try:
+        while bits <= 2048:
+            iv.prec = bits
+            try:
+                a = [_interval(c, iv) for c in coeffs]
+            except _Unsupported:
+                return None
+            if a[0].b < 0:
+                a = [-c for c in a]
+            decided = True
+            while len(a) > 1:
+                margin = a[0] * a[0] - a[-1] * a[-1]
+                if margin.b < 0:
+                    return False
+                if not margin.a > 0:
+                    decided = False
+                    break
+                lead, last = a[0], a[-1]
+                a = [lead * x - last * y for x, y in zip(a, reversed(a))][:-1]
+            if decided:
+                return True
+            bits *= 2
+    finally:
+        iv.prec = saved
+    return None
+
+
 def is_schur_stable(coefficients) -> bool:
     """Whether all roots of the polynomial lie strictly inside the unit circle.
 
@@ -127,6 +168,10 @@ def is_schur_stable(coefficients) -> bool:
         raise ValueError("the polynomial is zero: it has no roots to test")
     if all(c.is_Rational for c in values):
         return _jury_fraction([Fraction(int(c.p), int(c.q)) for c in values])
+    if not any(c.has(sp.I) for c in values):
+        decided = _interval_schur(values)
+        if decided is not None:
+            return decided
     return _schur_cohn(values)
 
 
@@ -243,8 +288,10 @@ def _real_roots(expr: sp.Expr, x: sp.Symbol, consts) -> list[sp.Expr]:
 
 def _stable_set_in_x(P: sp.Expr, z: sp.Symbol, x: sp.Symbol, consts) -> sp.Set:
     def stable_at(value):
-        coeffs = [consts.restore(c) for c in sp.Poly(P.subs(x, value), z).all_coeffs()]
-        return any(c != 0 for c in coeffs) and is_schur_stable(coeffs)
+        coeffs = sp.Poly(P.subs(x, value), z).all_coeffs()
+        if all(c == 0 for c in coeffs):
+            return False
+        return is_schur_stable([consts.restore(c) for c in coeffs])
 
     boundaries = _boundary_polynomials(P, z, x)
     lead_roots = set()
@@ -362,15 +409,9 @@ def stable_interval(poly, z, param):
         ) from None
     if not P.is_polynomial(param):
         raise ValueError(f"poly = {consts.restore(P)} is not a polynomial in the parameter {param}")
-    symbolic_constants = [v for v in consts.values.values() if v.free_symbols]
-    if symbolic_constants:
-        raise ValueError(
-            f"poly holds {symbolic_constants[0]}, a transcendental function of "
-            f"{', '.join(sorted(str(s) for s in symbolic_constants[0].free_symbols))}: the "
-            f"stable set of {param} then has no closed form this function can derive "
-            "(its boundaries are roots of equations in e^(-T/tau)); substitute numbers for "
-            "those symbols, e.g. .subs({T: 0.1, tau: 0.2})"
-        )
+    if any(v.free_symbols for v in consts.values.values()):
+        # a symbolic time constant: e^(-T/tau) in the coefficients
+        return symbolic_stable_set(P, z, param, consts, _scaling)
     others = sorted(P.free_symbols - {z, param} - consts.symbols, key=str)
     x = sp.Dummy("x", real=True)
     if param not in P.free_symbols:
