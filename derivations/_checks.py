@@ -46,6 +46,15 @@ def as_expr(value, name: str) -> sp.Expr:
     return expr
 
 
+def shorten(expr, limit: int = 160) -> str:
+    """``str(expr)``, cut in the middle with an ellipsis when longer than ``limit``."""
+    text = str(expr)
+    if len(text) <= limit:
+        return text
+    half = (limit - 5) // 2
+    return f"{text[:half]} ... {text[-half:]}"
+
+
 def as_symbol(value, name: str) -> sp.Symbol:
     """Return ``value`` if it is a SymPy symbol, else raise ``TypeError``."""
     if not isinstance(value, sp.Symbol):

@@ -28,12 +28,13 @@ from collections.abc import Callable, Sequence
 
 import sympy as sp
 
+from ._checks import shorten
 from ._poles import root_structures
 
 __all__ = ["by_pole_structure"]
 
 #: Polynomial degree in a parameter up to which special cases are solved.
-_MAX_SOLVE_DEGREE = 4
+_MAX_SOLVE_DEGREE = 2
 
 
 def _critical_polynomials(fraction, consts) -> list[sp.Expr]:
@@ -72,11 +73,11 @@ def _solve(equation: sp.Expr, consts, prefer: Sequence[sp.Symbol]):
     if sign == 0 or not params:
         if sign == 0:
             raise ValueError(
-                f"the root structure is degenerate: {restored} vanishes at the true values of "
+                f"the root structure is degenerate: {shorten(restored)} vanishes at the true values of "
                 "its constants; simplify the coefficients (e.g. sp.nsimplify) and try again"
             )
         raise ValueError(
-            f"cannot decide whether {restored} is zero, which decides the pole structure; "
+            f"cannot decide whether {shorten(restored)} is zero, which decides the pole structure; "
             "substitute numbers for its symbols"
         )
     order = [s for s in prefer if s in params] + sorted(params - set(prefer), key=str)
@@ -94,8 +95,9 @@ def _solve(equation: sp.Expr, consts, prefer: Sequence[sp.Symbol]):
             continue
         return [(sym, v) for v in solutions if sym not in v.free_symbols]
     raise ValueError(
-        f"the pole structure changes where {restored} = 0, which cannot be solved in closed "
-        f"form for {', '.join(sorted(str(s) for s in params))}; substitute numbers for them"
+        f"the pole structure changes where {shorten(restored)} = 0, which cannot be solved in "
+        f"closed form for {', '.join(sorted(str(s) for s in params))} (degree "
+        f"{max(sp.degree(equation, p) for p in params)}); substitute numbers for them"
     )
 
 

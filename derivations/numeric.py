@@ -100,12 +100,19 @@ def evaluate_sequence(f, k, samples, dps: int = 30, subs: dict | None = None) ->
         roots = {sym: _roots(poly, dps) for sym, poly, _ in sums}
         for n in samples:
             n = int(n)
-            values = {sym: sum(body(r, n) for r in roots[sym]) for sym, _, body in sums}
+            values, scale = {}, mpmath.mpf(1)
+            for sym, _, body in sums:
+                terms = [body(r, n) for r in roots[sym]]
+                values[sym] = sum(terms)
+                scale = max(scale, max((abs(t) for t in terms), default=0))
             expr = outer.subs(k, n)
             number = sp.N(expr.xreplace({s: _to_sympy(v) for s, v in values.items()}), dps + _GUARD)
             re, im = number.as_real_imag()
-            if abs(im) <= sp.Float(10) ** (-dps - 5) * max(abs(re), 1):
+            tiny = sp.Float(10) ** (-dps - _GUARD // 2) * sp.Float(scale)
+            if abs(im) <= tiny:
                 number = re  # a real sequence: the roots' imaginary parts cancel
+            if abs(number) <= tiny:
+                number = sp.Float(0)  # zero to this precision (the terms cancel)
             out.append(sp.N(number, dps))
     return out
 

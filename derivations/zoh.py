@@ -21,6 +21,7 @@ from __future__ import annotations
 import sympy as sp
 
 from . import _checks
+from ._checks import shorten
 from ._constants import abstract_constants
 from ._fraction import split_fraction
 from ._laurent import local_coefficients
@@ -208,6 +209,27 @@ def _coefficients_in_z(total: sp.Poly, J, z) -> dict:
     return out
 
 
+#: the documented range: exact ZOH of numeric plants with irreducible factors
+#: up to this degree (order 6 takes about 2 s; degree 8 would take minutes)
+MAX_IRREDUCIBLE_DEGREE = 6
+MAX_ORDER = 10
+
+
+def _check_size(fraction, consts) -> None:
+    order = fraction.degree
+    biggest = max((f.degree() for f, _ in fraction.factors), default=0)
+    if order > MAX_ORDER or biggest > MAX_IRREDUCIBLE_DEGREE:
+        shown = next(
+            consts.restore(f.as_expr()) for f, _ in fraction.factors if f.degree() == biggest
+        )
+        raise ValueError(
+            f"the plant is beyond the exact range of zoh_discretize (order <= {MAX_ORDER}, "
+            f"irreducible factors of degree <= {MAX_IRREDUCIBLE_DEGREE}; here order {order} with "
+            f"the factor {shorten(shown)} of degree {biggest}): the exact result would take "
+            "minutes. Use control.c2d on numbers, or split the plant into smaller factors"
+        )
+
+
 def _symbolic_factor_error(fraction, consts) -> ValueError:
     big = [consts.restore(f.as_expr()) for f, _ in fraction.factors if f.degree() >= 3]
     return ValueError(
@@ -329,6 +351,7 @@ def zoh_discretize(G, s, z, T, delay=0):
     if sp.expand(remainder) == 0:
         return (consts.restore(feedthrough) / z**total_delay).xreplace(restore.mapping)
     fraction = split_fraction(remainder, denominator, s)
+    _check_size(fraction, consts)
 
     def compute(frac, roots):
         try:
