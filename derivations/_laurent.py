@@ -148,6 +148,6 @@ def _unreduced(numerator, lead, factors, index, P):
     rest = sp.Mul(*(f.as_expr() ** mult for j, (f, mult) in enumerate(factors) if j != index))
     local = (numerator.as_expr() / (lead * rest * quotient**m)).subs(x, P + h)
     if m == 1:
-        return [sp.together(local.subs(h, 0))]
+        return [sp.cancel(local.subs(h, 0))]
     series = sp.series(local, h, 0, m).removeO()
-    return [sp.together(series.coeff(h, m - j)) for j in range(1, m + 1)]
+    return [sp.cancel(series.coeff(h, m - j)) for j in range(1, m + 1)]

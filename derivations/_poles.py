@@ -30,6 +30,8 @@ from dataclasses import dataclass, field
 
 import sympy as sp
 
+from ._checks import shorten
+
 __all__ = ["Roots", "root_structures", "FORMS"]
 
 FORMS = ("auto", "radicals", "roots")
@@ -177,7 +179,10 @@ def root_structures(fraction, consts, form: str = "auto", complex_coefficients: 
 def _no_radicals(q: sp.Poly, consts=None) -> ValueError:
     shown = consts.restore(q.as_expr()) if consts is not None else q.as_expr()
     return ValueError(
-        f"the factor {shown} of degree {q.degree()} has symbolic, transcendental or complex "
-        "coefficients: its roots have no closed form in radicals. Use form='roots' (a sum "
-        "over its roots, exact for any degree) or substitute rational numbers"
+        f"the factor {shorten(shown)} of degree {q.degree()} has symbolic, transcendental or "
+        "complex coefficients: servo-z writes explicit roots only for factors of degree <= 2 "
+        "and for numeric rational factors (Cardano's and Ferrari's radicals with such "
+        "coefficients are unwieldy and ill-conditioned; from degree 5 on there are none). "
+        "Use form='roots' (a sum over its roots, exact for any degree) or substitute "
+        "rational numbers"
     )
