@@ -7,7 +7,7 @@
 #   make format     -- ruff format + ruff check --fix
 #   make notebooks  -- re-execute the notebooks in place (refresh their stored outputs)
 #   make docs       -- the HTML site with the API reference in build/site/
-#   make bench      -- the benchmarks -> bench/RESULTS.md
+#   make bench      -- the benchmarks -> bench/RESULTS.md, bench/RESULTS_plants.md
 PYTHON ?= python3
 VENV   := .venv
 PY     := $(VENV)/bin/python
@@ -55,6 +55,7 @@ docs: $(STAMP)
 bench: $(STAMP)
 	$(PY) -m pip install --quiet --disable-pip-version-check -r bench/requirements.txt
 	$(PY) bench/bench_core.py
+	$(PY) bench/bench_plants.py
 	$(PY) bench/bench_compare.py
 
 clean:
