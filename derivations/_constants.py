@@ -135,6 +135,24 @@ class Constants:
                 return 0
         return None
 
+    def is_nonzero(self, expr) -> bool | None:
+        """True/False when it is certain whether ``expr`` vanishes; None otherwise.
+
+        Unlike :meth:`sign` this also decides complex constants (such as
+        ``exp(-I/10)``), by the signs of their real and imaginary parts.
+        """
+        sign = self.sign(expr)
+        if sign is not None:
+            return sign != 0
+        restored = self.restore(sp.sympify(expr))
+        if restored.free_symbols or not restored.has(sp.I):
+            return None
+        re, im = sp.expand_complex(restored).as_real_imag()
+        signs = [certified_sign(part) for part in (re, im)]
+        if any(x not in (0, None) for x in signs):
+            return True
+        return False if all(x == 0 for x in signs) else None
+
     def _bounded(self, expr) -> sp.Expr:
         """``expr`` with each exponential generator written through a positive t.
 

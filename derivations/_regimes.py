@@ -65,9 +65,10 @@ def _critical_polynomials(fraction, consts) -> list[sp.Expr]:
 
 def _solve(equation: sp.Expr, consts, prefer: Sequence[sp.Symbol]):
     """Solutions ``(symbol, value)`` of ``equation = 0``; [] if it cannot hold."""
-    sign = consts.sign(equation)
-    if sign is not None and sign != 0:
+    nonzero = consts.is_nonzero(equation)
+    if nonzero:
         return []
+    sign = 0 if nonzero is False else None
     params = equation.free_symbols - consts.symbols
     restored = consts.restore(equation)
     if sign == 0 or not params:
