@@ -26,6 +26,7 @@ NOTEBOOKS = [
     "04_experiment",
     "05_errata",
     "06_explorer",
+    "07_other_plants",
 ]
 
 
