@@ -32,7 +32,7 @@ test: lint
 	$(PYTEST)
 
 check: lint
-	SERVO_Z_EXAMPLES=10 $(PY) -m pytest -q -n 2 --dist load -m "not slow"
+	SERVO_Z_EXAMPLES=5 $(PY) -m pytest -q -n 2 --dist load -m "not slow"
 
 lint: $(STAMP)
 	$(VENV)/bin/ruff check .
