@@ -109,10 +109,6 @@ class Constants:
             return expr
         return _restore(sp.sympify(expr), self.values)
 
-    def is_numeric(self, expr) -> bool:
-        """True if ``expr`` has no free symbols once the constants are restored."""
-        return not self.restore(sp.sympify(expr)).free_symbols
-
     def sign(self, expr) -> int | None:
         """+1, -1 or 0 when certain; None when it cannot be decided.
 

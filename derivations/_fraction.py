@@ -42,6 +42,12 @@ class Fraction:
             syms |= f.free_symbols
         return syms - {self.var}
 
+    def field(self):
+        """A coefficient field holding the numerator's, the lead's and every factor's coefficients."""
+        return _common_field(
+            [self.numerator, sp.Poly(self.lead, self.var)] + [f for f, _ in self.factors]
+        )
+
     def subs(self, mapping: dict) -> Fraction:
         """Substitute values for parameters and split afresh (factors may change)."""
         num = self.numerator.as_expr().subs(mapping)
@@ -90,7 +96,7 @@ def split_fraction(numerator, denominator, var) -> Fraction:
     num = sp.Poly(sp.expand(numerator), var)
     if num.is_zero:
         return Fraction(num, sp.Integer(1), (), var)
-    field = _common_field(num, factors)
+    field = _common_field([num] + [f for f, _ in factors])
     num = num.set_domain(field)
     kept = []
     for f, m in factors:
@@ -108,8 +114,8 @@ def split_fraction(numerator, denominator, var) -> Fraction:
     return Fraction(sp.Poly(num_expr, var), lead, tuple(kept), var)
 
 
-def _common_field(num: sp.Poly, factors):
-    dom = num.domain
-    for f, _ in factors:
-        dom = dom.unify(f.domain)
+def _common_field(polys):
+    dom = polys[0].domain
+    for p in polys[1:]:
+        dom = dom.unify(p.domain)
     return dom if dom.is_Field else dom.get_field()

@@ -26,7 +26,7 @@ handled one level up (:mod:`derivations._regimes`).
 from __future__ import annotations
 
 import itertools
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import sympy as sp
 
@@ -47,7 +47,6 @@ class Roots:
     pairs: tuple = ()  # ((u, v), ...): the pair u ± i v, v > 0
     complex: tuple = ()  # explicit roots of a factor with complex coefficients
     summed: bool = False  # sum over the roots of the factor (RootSum)
-    notes: tuple = field(default=(), compare=False)
 
 
 def _real_cbrt(x: sp.Expr) -> sp.Expr:

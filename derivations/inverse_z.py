@@ -34,6 +34,7 @@ from . import _checks
 from ._constants import abstract_constants
 from ._fraction import split_fraction
 from ._laurent import local_coefficients
+from ._poles import FORMS
 from ._regimes import by_pole_structure
 
 __all__ = ["inverse_z", "tidy"]
@@ -89,7 +90,7 @@ def _geometric(a: sp.Expr, root: sp.Expr, j: int, k: sp.Symbol) -> sp.Expr:
 
 def _sequence(fraction, roots, k, consts) -> sp.Expr:
     """``f(k)`` from the partial fractions of ``fraction`` = F(z)/z, one structure."""
-    field = _field(fraction)
+    field = fraction.field()
     P = sp.Dummy("p")
     terms = []
     for index, ((q, _), how) in enumerate(zip(fraction.factors, roots)):
@@ -130,15 +131,6 @@ def _sequence(fraction, roots, k, consts) -> sp.Expr:
                     * (re_a * sp.cos(phi * shift) - im_a * sp.sin(phi * shift))
                 )
     return sp.Add(*terms)
-
-
-def _field(fraction):
-    dom = fraction.numerator.domain
-    for f, _ in fraction.factors:
-        dom = dom.unify(f.domain)
-    lead = sp.Poly(fraction.lead, fraction.var).domain
-    dom = dom.unify(lead)
-    return dom if dom.is_Field else dom.get_field()
 
 
 def has_complex_coefficients(fraction) -> bool:
@@ -218,8 +210,8 @@ def inverse_z(F, z, k, form="auto"):
     if k == z:
         raise ValueError(f"k must be a symbol other than z = {z}")
     F = _checks.exact(F, "F")
-    if form not in ("auto", "radicals", "roots"):
-        raise ValueError(f"form must be 'auto', 'radicals' or 'roots', got {form!r}")
+    if form not in FORMS:
+        raise ValueError(f"form must be one of {', '.join(map(repr, FORMS))}, got {form!r}")
     if k in F.free_symbols:
         raise ValueError(f"F = {F} contains the sample index {k}")
     (F,), restore = _checks.real_symbols([F], exclude={z})  # parameters are real

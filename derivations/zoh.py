@@ -26,7 +26,7 @@ from ._constants import abstract_constants
 from ._fraction import split_fraction
 from ._laurent import local_coefficients
 from ._regimes import by_pole_structure
-from .inverse_z import _field, _real_imag_at, _value_at, has_complex_coefficients
+from .inverse_z import _real_imag_at, _value_at, has_complex_coefficients
 
 __all__ = ["zoh_discretize"]
 
@@ -105,7 +105,7 @@ def _zoh_strictly_proper(fraction, roots, z, T, consts):
     ``2 Re[N_p(z) (z - conj a)^m] / (z^2 - 2 E C z + E^2)^m`` with
     ``a = E (C + i S)``, reduced by ``S^2 = 1 - C^2``.
     """
-    field = _field(fraction)
+    field = fraction.field()
     P = sp.Dummy("p")
     exponents = []
     for how in roots:
