@@ -62,9 +62,35 @@ class Fraction:
         )
 
 
+def _factor_list(expr, var):
+    """``sp.factor_list``, factor by factor of a product when sympy cannot sort its result.
+
+    sympy 1.14 sorts the factors by their coefficients and fails with a
+    TypeError when two factors (as ``z - E1`` and ``z - E2``) differ only in
+    coefficients that are polynomial-ring elements.
+    """
+    try:
+        return sp.factor_list(expr, var)
+    except TypeError:
+        pass
+    coeff, factors = sp.Integer(1), []
+    for arg in sp.Mul.make_args(sp.sympify(expr)):
+        base, power = arg.as_base_exp()
+        if not (power.is_Integer and power > 0) or not base.has(var):
+            coeff *= arg
+            continue
+        try:
+            c, fs = sp.factor_list(base, var)
+        except TypeError:  # several factors of one piece: square-free parts
+            c, fs = sp.sqf_list(base, var)
+        coeff *= c**power
+        factors += [(f, m * int(power)) for f, m in fs]
+    return coeff, factors
+
+
 def _monic_factors(expr, var):
     """(constant, [(monic irreducible Poly, multiplicity)]) of a product, factor by factor."""
-    coeff, factors = sp.factor_list(expr, var)
+    coeff, factors = _factor_list(expr, var)
     out: dict = {}
     for f, m in factors:
         poly = sp.Poly(f, var)

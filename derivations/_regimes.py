@@ -30,6 +30,7 @@ import sympy as sp
 
 from ._checks import shorten
 from ._poles import root_structures
+from ._root_separation import certified_simple_roots
 
 __all__ = ["by_pole_structure"]
 
@@ -37,19 +38,41 @@ __all__ = ["by_pole_structure"]
 _MAX_SOLVE_DEGREE = 2
 
 
+def _simple_constant_factors(factors, var, consts) -> list:
+    """The factors with only constant coefficients, if their product provably has simple roots.
+
+    Their discriminants and mutual resultants then need not be formed: a
+    quintic's discriminant over two exponentials takes half a minute to
+    expand, only to be shown nonzero.
+    """
+    constant = [f for f in factors if not (f.free_symbols - {var} - consts.symbols)]
+    if not any(f.free_symbols - {var} for f in constant):
+        return []
+    product = sp.Poly(1, var, domain=constant[0].domain)
+    for f in constant:
+        product = product * f
+    coefficients = [consts.restore(c) for c in product.all_coeffs()]
+    return constant if certified_simple_roots(coefficients) else []
+
+
 def _critical_polynomials(fraction, consts) -> list[sp.Expr]:
     """Expressions in the parameters whose zeros change the root structure."""
     var = fraction.var
     factors = [f for f, _ in fraction.factors]
     critical: list[sp.Expr] = []
+    proved = _simple_constant_factors(factors, var, consts)
     for f in factors:
         if not (f.free_symbols - {var}):
+            continue
+        if f in proved:
             continue
         for c in f.all_coeffs():
             critical.append(sp.fraction(sp.together(c))[1])
         if f.degree() >= 2:
             critical.append(f.discriminant())
     for f, h in itertools.combinations(factors, 2):
+        if f in proved and h in proved:
+            continue
         if (f.free_symbols | h.free_symbols) - {var}:
             critical.append(sp.resultant(f.as_expr(), h.as_expr(), var))
     pieces: list[sp.Expr] = []

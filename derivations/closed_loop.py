@@ -10,25 +10,57 @@ from __future__ import annotations
 import sympy as sp
 
 from . import _checks
+from ._constants import abstract_constants
+from ._fraction import split_fraction
 
 __all__ = ["closed_loop", "characteristic_polynomial", "difference_equation"]
 
 
 def _loop_parts(C, G, z):
+    """``(z, N, D, constants)``: ``C G = N / D`` in lowest terms, constants abstracted.
+
+    Exponentials and other non-rational constants are generators while the
+    common factors are cancelled (factor by factor, never ``sp.cancel`` on
+    ``exp`` atoms, which rescales by such factors as ``180 e^{26/5}``).
+    """
     z = _checks.as_symbol(z, "z")
     C = _checks.exact(C, "C")
     G = _checks.exact(G, "G")
-    num, den = _checks.as_rational_function(sp.cancel(C * G), z, "C*G")
-    if num.is_zero:
+    (Ca, Ga), consts = abstract_constants([C, G], variables={z})
+    num, den = (sp.Mul(*parts) for parts in zip(*(sp.fraction(sp.together(e)) for e in (Ca, Ga))))
+    if not (num.is_polynomial(z) and den.is_polynomial(z)):
+        raise ValueError(f"C*G = {C * G} is not a rational function of {z}")
+    fraction = split_fraction(num, den, z)
+    if fraction.numerator.is_zero:
         raise ValueError("the loop gain C*G is zero: there is no feedback loop")
-    return z, num, den
+    denominator = sp.Poly(sp.expand(fraction.denominator_expr()), z)
+    return z, fraction.numerator, denominator, consts
+
+
+def _leading_factor(poly: sp.Poly, consts) -> sp.Expr:
+    """The leading coefficient when it is a rational number or a product of symbols, else 1.
+
+    Dividing by a sum such as ``1 + 2K`` (a biproper loop) would turn a
+    polynomial in the gain into a rational function of it; dividing by a
+    transcendental constant would only make the coefficients longer.
+    """
+    lc = poly.LC()
+    if lc.free_symbols & consts.symbols:
+        return sp.S.One
+    if lc.is_Rational and lc != 0:
+        return lc
+    if all(not isinstance(f, sp.Add) for f in sp.Mul.make_args(lc)):
+        return lc
+    return sp.S.One
 
 
 def characteristic_polynomial(C, G, z):
     """Characteristic polynomial ``D(z) + N(z)`` of ``1 + C(z) G(z) = 0``.
 
     Normalised to be monic in ``z`` when the leading coefficient is a number
-    or a product of symbols; its roots are the closed-loop poles.
+    or a product of symbols; otherwise (a biproper loop, whose leading
+    coefficient holds the gain, as ``1 + 2K``) it is left as ``D + N`` so that
+    it stays a polynomial in the gain.  Its roots are the closed-loop poles.
 
     Examples
     --------
@@ -37,11 +69,11 @@ def characteristic_polynomial(C, G, z):
     >>> characteristic_polynomial(g, T/(z**2 - z), z)   # the report's loop
     T*g + z**2 - z
     """
-    z, num, den = _loop_parts(C, G, z)
+    z, num, den, consts = _loop_parts(C, G, z)
     poly = sp.Poly(den.as_expr() + num.as_expr(), z)
     if poly.degree() < 1:
         raise ValueError(f"the loop C*G = {C * G} gives a constant characteristic polynomial")
-    return sp.expand(poly.as_expr() / poly.LC())
+    return consts.restore(sp.expand(poly.as_expr() / _leading_factor(poly, consts)))
 
 
 def closed_loop(C, G, z):
@@ -53,11 +85,16 @@ def closed_loop(C, G, z):
     >>> z = sp.Symbol('z'); g, T = sp.symbols('g T', positive=True)
     >>> closed_loop(g, T/(z**2 - z), z)                  # the report's eq. (4)
     T*g/(T*g + z**2 - z)
+    >>> K = sp.Symbol('K')
+    >>> characteristic_polynomial(K, (2*z - 1)/(z - sp.Rational(1, 3)), z)  # biproper
+    6*K*z - 3*K + 3*z - 1
     """
-    z, num, den = _loop_parts(C, G, z)
+    z, num, den, consts = _loop_parts(C, G, z)
     total = sp.Poly(den.as_expr() + num.as_expr(), z)
-    lc = total.LC()
-    return sp.expand(num.as_expr() / lc) / sp.expand(total.as_expr() / lc)
+    lc = _leading_factor(total, consts)
+    return consts.restore(sp.expand(num.as_expr() / lc)) / consts.restore(
+        sp.expand(total.as_expr() / lc)
+    )
 
 
 def difference_equation(H, z, k, y=sp.Function("y"), u=sp.Function("u")):

@@ -200,6 +200,20 @@ def _scaling(poly: sp.Expr, z: sp.Symbol, param: sp.Symbol, others: list[sp.Symb
     return sp.Mul(*(s**-e for s, e in zip(others, exponent)))
 
 
+def _determinant(M) -> object:
+    """Determinant of a square DomainMatrix over a polynomial ring, division-free.
+
+    Berkowitz's characteristic polynomial, whose constant term is
+    ``(-1)^n det M``: fraction-free elimination divides multivariate
+    polynomials, which sympy does slowly when the parameter is not the first
+    generator (a 4 x 4 Hurwitz minor in K and two exponentials: 0.03 s
+    against minutes).
+    """
+    n = M.shape[0]
+    constant = M.charpoly()[-1]
+    return constant if n % 2 == 0 else -constant
+
+
 def _boundary_polynomials(P: sp.Expr, z: sp.Symbol, x: sp.Symbol) -> list[sp.Expr]:
     poly = sp.Poly(P, z)
     n = poly.degree()
@@ -209,7 +223,7 @@ def _boundary_polynomials(P: sp.Expr, z: sp.Symbol, x: sp.Symbol) -> list[sp.Exp
         Q = bilinear(P, z, w)
         if sp.Poly(Q, w).degree() == n:
             minor = hurwitz_matrix(Q, w)[: n - 1, : n - 1].to_DM()  # polynomial ring
-            boundaries.append(minor.domain.to_sympy(minor.det()))
+            boundaries.append(minor.domain.to_sympy(_determinant(minor)))
     return [sp.expand(b) for b in boundaries]
 
 
@@ -250,6 +264,23 @@ def _certified_real_roots(f: sp.Poly, consts) -> list[sp.Expr]:
 _X = sp.Dummy("x")
 
 
+def _factors_in(expr: sp.Expr, x: sp.Symbol) -> list[sp.Expr]:
+    """Factors of ``expr`` in ``x`` worth having exactly, cheaply.
+
+    Rational coefficients: the full factorisation.  Coefficients in the
+    constant generators: factored only up to degree 2 in ``x`` (where the
+    roots are then exact); above that, multivariate factoring and gcds in the
+    generators take minutes (a quartic in K over two exponentials: 229 s for
+    one gcd), so only the powers of ``x`` are split off and the rest goes to
+    certified numeric roots.
+    """
+    poly = sp.Poly(expr, x)
+    if poly.domain.is_ZZ or poly.domain.is_QQ or poly.degree() <= 2:
+        return [f for f, _ in sp.factor_list(expr, x)[1]]
+    (power,), rest = poly.terms_gcd()
+    return ([x] if power else []) + [rest.as_expr()]
+
+
 def _real_roots(expr: sp.Expr, x: sp.Symbol, consts) -> list[sp.Expr]:
     """Real roots of a boundary polynomial in x, exact where possible.
 
@@ -260,7 +291,7 @@ def _real_roots(expr: sp.Expr, x: sp.Symbol, consts) -> list[sp.Expr]:
     if not expr.has(x):
         return []
     roots = []
-    for factor, _ in sp.factor_list(expr, x)[1]:
+    for factor in _factors_in(expr, x):
         f = sp.Poly(factor, x)
         if f.degree() < 1:
             continue
@@ -294,15 +325,11 @@ def _stable_set_in_x(P: sp.Expr, z: sp.Symbol, x: sp.Symbol, consts) -> sp.Set:
         return is_schur_stable([consts.restore(c) for c in coeffs])
 
     boundaries = _boundary_polynomials(P, z, x)
-    lead_roots = set()
     candidates = {}
-    for position, b in enumerate(boundaries):
+    for b in boundaries:
         for r in _real_roots(b, x, consts):
             value = consts.restore(r)
-            key = sp.N(value, _DIGITS)
-            candidates[key] = value
-            if position == 2:  # the leading coefficient: the degree drops there
-                lead_roots.add(key)
+            candidates[sp.N(value, _DIGITS)] = value
     keys = sorted(candidates)
     merged: list[tuple[sp.Float, sp.Expr]] = []
     for key in keys:  # drop duplicates that differ only in representation
@@ -326,12 +353,10 @@ def _stable_set_in_x(P: sp.Expr, z: sp.Symbol, x: sp.Symbol, consts) -> sp.Set:
             pieces.append(
                 sp.Interval.open(lo if lo is not None else -sp.oo, hi if hi is not None else sp.oo)
             )
-    # on a root of P(1), P(-1) or the Hurwitz determinant a root lies on the unit
-    # circle (or two sum to zero in the w-plane): never stable.  Only where the
-    # leading coefficient vanishes can the lower-degree polynomial be stable.
-    for key, value in merged:
-        if key in lead_roots and not isinstance(value, sp.Float) and stable_at(value):
-            pieces.append(sp.FiniteSet(value))
+    # On a root of P(1), P(-1) or the Hurwitz determinant a root lies on the
+    # unit circle (or two sum to zero in the w-plane); where the leading
+    # coefficient vanishes a root has gone to infinity (for a loop, 1 + C G
+    # is ill-posed there).  Boundary points are therefore never stable.
     return sp.Union(*pieces) if pieces else sp.S.EmptySet
 
 
@@ -360,12 +385,14 @@ def stable_interval(poly, z, param):
         any exact reals.
     z : Symbol
     param : Symbol
-        The parameter to solve for (it ranges over all reals).
+        The parameter to solve for (it ranges over all reals).  ``poly`` is
+        read as of its degree ``n`` in ``z``: where the leading coefficient
+        vanishes a root is at infinity, so such values are never stable.
 
     Returns
     -------
     Set
-        A union of open intervals (and isolated points, if any), e.g.
+        A union of open intervals, e.g.
         ``Interval.open(0, 1/T)`` for the report's loop.  Endpoints are exact:
         rationals, radicals, or ``CRootOf``.
 
@@ -395,7 +422,9 @@ def stable_interval(poly, z, param):
     param = _checks.as_symbol(param, "param")
     if param == z:
         raise ValueError(f"param must be a symbol other than z = {z}")
-    P = _checks.as_polynomial(_checks.exact(poly, "poly"), z, "poly").as_expr()
+    P = _checks.exact(poly, "poly")
+    _checks.as_polynomial(P, z, "poly")  # validates only: Poly rewrites exp coefficients
+    P = sp.expand(P)  # (exp(-1/10) as exp(1/10)^-1 ...), which multiplies the generators
     if P.has(sp.I):
         raise ValueError(
             f"poly = {P} has complex coefficients; stable_interval needs real ones "

@@ -38,6 +38,12 @@ from derivations import (
     zoh_discretize,
 )
 
+
+def _examples(n: int) -> int:
+    """``n`` examples, or fewer when the profile asks for fewer (``make check``)."""
+    return min(n, settings.default.max_examples)
+
+
 s, z, w = sp.symbols("s z w")
 k = sp.Symbol("k", integer=True, nonnegative=True)
 T = sp.Symbol("T", positive=True)
@@ -307,7 +313,7 @@ def time_constant_plants(
 # ---------------------------------------------------------------------------
 
 
-@settings(max_examples=12, deadline=None)
+@settings(max_examples=_examples(12), deadline=None)
 @given(
     time_constant_plants(pair="any"),
     st.sampled_from(PERIODS),
@@ -322,7 +328,7 @@ def test_zoh_matches_state_space_reference(G, Tv, delay):
     assert_close(ours, c2d_pulse(G, s, Tv, 21, delay), tol=1e-6)
 
 
-@settings(max_examples=6, deadline=None)
+@settings(max_examples=_examples(6), deadline=None)
 @given(time_constant_plants(pair="any"), st.sampled_from(PERIODS), st.integers(0, 2))
 def test_zoh_symbolic_period_then_substituted(G, Tv, delay):
     symbolic = zoh_discretize(G, s, z, T, delay=delay)
@@ -353,15 +359,23 @@ def _assert_bound(end, bound):
     assert abs(mp_number(end) - bound) <= 1e-20 * max(1, abs(bound)), (end, bound)
 
 
+def _component_containing(S: sp.Set, value) -> sp.Set:
+    """The interval of a union that holds ``value`` (a biproper loop is also stable for
+    large negative gains, beyond the point where 1 + K G is ill-posed)."""
+    pieces = S.args if isinstance(S, sp.Union) else (S,)
+    (piece,) = [p for p in pieces if p.contains(value) is sp.true]
+    return piece
+
+
 def check_loop(G, Tv, delay, samples=40):
     """The loop 1 + K G(z): stable_interval against the bisection (both ends), then the
     step response at half the largest stable gain against the recursion."""
     Gz = zoh_discretize(G, s, z, Tv, delay=delay)
     P = characteristic_polynomial(K, Gz, z)
-    lo, hi = _interval_ends(stable_interval(P, z, K))
+    start = R(1, 10**6)  # a small positive gain is stable for these plants
+    lo, hi = _interval_ends(_component_containing(stable_interval(P, z, K), start))
     x = sp.Symbol("x", real=True)
     Px = P.subs(K, x)
-    start = R(1, 10**6)  # a small positive gain is stable for these plants
     _assert_bound(hi, bisect_gain_bound(Px, z, x, start, +1))
     if lo == 0:
         # an integrator: K = 0 leaves the pole at z = 1, a negative gain is unstable
@@ -380,7 +394,7 @@ def check_step_response(Gz, Kc, samples=40):
     assert_close(values, series_reference(H * z / (z - 1), z, samples))
 
 
-@settings(max_examples=5, deadline=None)
+@settings(max_examples=_examples(5), deadline=None)
 @given(
     time_constant_plants(max_real=2, pair=False, strictly_proper=True),
     st.sampled_from(PERIODS),
@@ -402,6 +416,7 @@ PAIR_PLANTS = [
 ]
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("G, Tv, delay", PAIR_PLANTS, ids=map(_loop_id, PAIR_PLANTS))
 def test_loop_with_a_complex_pair(G, Tv, delay):
     check_loop(G, Tv, delay)
@@ -414,31 +429,9 @@ BIPROPER_PLANTS = [
 ]
 
 
-@pytest.mark.xfail(
-    strict=True,
-    raises=ValueError,
-    reason="characteristic_polynomial divides D + N by its leading coefficient even when that "
-    "depends on the gain (biproper C*G: LC = d0 + K n0), so the result is not a polynomial in "
-    "K and stable_interval refuses it ('is not a polynomial in the parameter K')",
-)
 @pytest.mark.parametrize("G, Tv, delay", BIPROPER_PLANTS, ids=map(_loop_id, BIPROPER_PLANTS))
 def test_loop_of_a_biproper_plant(G, Tv, delay):
     check_loop(G, Tv, delay)
-
-
-@pytest.mark.parametrize("G, Tv, delay", BIPROPER_PLANTS, ids=map(_loop_id, BIPROPER_PLANTS))
-def test_step_response_of_a_biproper_plant(G, Tv, delay):
-    # the gain from the reference bisection, as stable_interval cannot give it (see above)
-    Gz = zoh_discretize(G, s, z, Tv, delay=delay)
-    x = sp.Symbol("x", real=True)
-    P = sp.expand(sp.fraction(sp.together(1 + x * Gz))[0])
-    bound = bisect_gain_bound(P, z, x, R(1, 10**6), +1)
-    Kc = (
-        1
-        if bound == mpmath.inf
-        else sp.nsimplify(sp.Float(mpmath.nstr(bound / 2, 20), 6), rational=True)
-    )
-    check_step_response(Gz, Kc)
 
 
 class TookTooLong(Exception):
@@ -466,13 +459,6 @@ K = sp.Symbol('K', positive=True)
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(
-    strict=True,
-    raises=TookTooLong,
-    reason="stable_interval hangs (> 2 min; the issue-11 target is < 1 s) on the quintic "
-    "1 + K G(z) of 1/(s(s+1)(s+2)(s+3)), T = 1/10, delay 1: the determinant of the Hurwitz "
-    "minor in _boundary_polynomials is expanded over all the exp(-j/10) generators",
-)
 def test_stable_interval_of_a_fourth_order_plant_with_delay_returns():
     G = 1 / (s * (s + 1) * (s + 2) * (s + 3))
     out = run_with_time_limit(
@@ -487,17 +473,11 @@ def test_stable_interval_of_a_fourth_order_plant_with_delay_returns():
     Gz = zoh_discretize(G, s, z, R(1, 10), delay=1)
     x = sp.Symbol("x", real=True)
     bound = bisect_gain_bound(characteristic_polynomial(x, Gz, z), z, x, R(1, 10**6), +1)
-    assert abs(mpmath.mpf(hi) - bound) <= 1e-20 * bound
+    with mpmath.workdps(50):
+        assert abs(mpmath.mpf(hi) - bound) <= 1e-20 * bound
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(
-    strict=True,
-    raises=TookTooLong,
-    reason="step_response takes ~35 s (the issue-11 target is < 1 s) on the loop of "
-    "(2s+2)/(s(s/2+1)(s^2+2s+4)), T = 1/10, delay 1, K = 1: _regimes._critical_polynomials "
-    "expands the symbolic discriminant of the quintic over the constant generators",
-)
 def test_step_response_of_a_fifth_order_loop_with_a_complex_pair_returns():
     G = (2 * s + 2) / (s * (s / 2 + 1) * (s**2 + 2 * s + 4))
     out = run_with_time_limit(
@@ -524,7 +504,7 @@ gaussian = st.builds(
 inside_disc = gaussian.filter(lambda p: abs(complex(p)) < 1)
 
 
-@settings(max_examples=10, deadline=None)
+@settings(max_examples=_examples(10), deadline=None)
 @given(
     st.lists(st.tuples(gaussian.filter(lambda a: a != 0), inside_disc), min_size=1, max_size=3),
     st.booleans(),
@@ -547,7 +527,7 @@ def test_inverse_z_of_complex_coefficients(terms, with_i, repeated):
 # ---------------------------------------------------------------------------
 
 
-@settings(max_examples=15, deadline=None)
+@settings(max_examples=_examples(15), deadline=None)
 @given(
     st.sampled_from([1, -1]),
     st.fractions(-1, 1, max_denominator=9).filter(lambda a: abs(a) < 1),
@@ -579,7 +559,7 @@ def test_roots_on_the_unit_circle_are_never_stable(root, a, extra):
 decimals = st.sampled_from(["0.1", "0.25", "0.5", "-0.3", "1.2", "-0.75", "0.05", "2"])
 
 
-@settings(max_examples=15, deadline=None)
+@settings(max_examples=_examples(15), deadline=None)
 @given(
     st.lists(decimals, min_size=1, max_size=3),
     st.lists(decimals, min_size=1, max_size=3),

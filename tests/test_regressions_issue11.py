@@ -110,12 +110,14 @@ def test_2_dc_motor_zoh():
     assert_close(series_reference(G, z, 21), reference)
 
 
+@pytest.mark.slow  # shares its case with test_real_plant_cases
 def test_2_dc_motor_stable_gains():
     _upper_bound_matches_bisection(
         characteristic_polynomial(K, _dc_motor(), z), "0.852119983007187047979609"
     )
 
 
+@pytest.mark.slow  # shares its case with test_real_plant_cases
 def test_2_dc_motor_step_response_at_unit_gain():
     H = closed_loop(1, _dc_motor(), z)
     y = step_response(H, z, k)
@@ -151,6 +153,7 @@ def test_4_first_order_lag_symbolic_step_response():
 # 5 --------------------------------------------------------------------------
 
 
+@pytest.mark.slow  # shares its case with test_real_plant_cases
 def test_5_quadruple_complex_pair_inverse_z():
     G = s / (s**2 + 2 * s + 2) ** 4
     Gz = zoh_discretize(G, s, z, R(1, 10))
@@ -196,6 +199,7 @@ def test_6_report_loop_with_delay_symbolic(delay, special):
 # 7 --------------------------------------------------------------------------
 
 
+@pytest.mark.slow  # shares its case with test_real_plant_cases
 @pytest.mark.parametrize(
     "G", [1 / (s**4 + s + 1), 1 / (s**5 + 2 * s + 1)], ids=["quartic", "quintic"]
 )
