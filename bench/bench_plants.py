@@ -137,6 +137,8 @@ def zoh_reference_error(G, Tv, Gz):
         return max(abs(p - q) / max(1, abs(q)) for p, q in zip(ref, h))
 
 
+R10 = sp.Rational(1, 10)
+
 LOOPS = [
     ("2/(s(0.2s+1)), T = 0.1 s, d = 1", 2 / (s * (s / 5 + 1)), sp.Rational(1, 10), 1),
     ("K/(s(s+1)), T = 1 s, d = 0", 1 / (s * (s + 1)), 1, 0),
@@ -146,6 +148,14 @@ LOOPS = [
         "DC motor 50/(s(0.1s+1)(0.01s+1)), T = 0.01 s, d = 1",
         50 / (s * (s / 10 + 1) * (s / 100 + 1)),
         sp.Rational(1, 100),
+        1,
+    ),
+    # found by the property tests (tests/test_real_plants.py): minutes and 33 s before
+    ("1/(s(s+1)(s+2)(s+3)), T = 0.1 s, d = 1", 1 / (s * (s + 1) * (s + 2) * (s + 3)), R10, 1),
+    (
+        "(2s+2)/(s(s/2+1)(s^2+2s+4)), T = 0.1 s, d = 1",
+        (2 * s + 2) / (s * (s / 2 + 1) * (s**2 + 2 * s + 4)),
+        R10,
         1,
     ),
 ]
@@ -178,7 +188,7 @@ def main() -> int:
     ]
     for name, G, Tv, d in LOOPS:
         Gz = zoh_discretize(G if "K/" not in name else G, s, z, Tv, delay=d)
-        gain = 1 if name.startswith(("2/", "DC")) else sp.Rational(1, 2)
+        gain = sp.Rational(1, 2) if name.startswith("K/") else 1
         H = closed_loop(gain, Gz, z)
         t_step, y = timed(lambda H=H: step_response(H, z, k))
         chi = characteristic_polynomial(K, Gz, z)

@@ -8,6 +8,7 @@ silently wrong answer.
 
 from __future__ import annotations
 
+import math
 import numbers
 
 import sympy as sp
@@ -24,7 +25,9 @@ __all__ = [
 
 
 def as_expr(value, name: str) -> sp.Expr:
-    """Sympify ``value`` or raise ``TypeError`` naming the argument."""
+    """Sympify ``value`` or raise ``TypeError`` naming the argument (a ``Poly`` is its expression)."""
+    if isinstance(value, sp.Poly):
+        value = value.as_expr()
     if isinstance(value, sp.Basic):
         expr = value
     else:
@@ -63,6 +66,62 @@ def as_symbol(value, name: str) -> sp.Symbol:
             f"{type(value).__name__}: {value!r}"
         )
     return value
+
+
+def finite_real(value, name: str) -> float:
+    """``value`` as a finite float: Python, numpy (0-d arrays too) or SymPy numbers; never strings.
+
+    Raises ``TypeError`` for strings and non-numbers, ``ValueError`` for nan,
+    infinities and complex values, each naming the argument.
+    """
+    import numpy as np  # noqa: PLC0415  (importing derivations stays free of numpy)
+
+    if isinstance(value, (str, bytes)):
+        raise TypeError(f"{name} must be a number, not the string {value!r}")
+    if isinstance(value, bool) or value is None:
+        raise TypeError(f"{name} must be a number, got {value!r}")
+    if isinstance(value, np.ndarray):
+        if value.shape != ():
+            raise TypeError(f"{name} must be a single number, got an array of shape {value.shape}")
+        value = value[()]
+    if isinstance(value, sp.Basic):
+        if not (value.is_number and value.is_real):
+            raise ValueError(f"{name} must be a finite real number, got {value}")
+        value = float(value) if value.is_finite else float("nan")
+    elif isinstance(value, (int, float, np.integer, np.floating)):
+        value = float(value)
+    else:
+        raise TypeError(f"{name} must be a number, got {type(value).__name__}: {value!r}")
+    if not math.isfinite(value):
+        raise ValueError(f"{name} must be a finite number, got {value}")
+    return value
+
+
+def check_contains(expr: sp.Expr, var: sp.Symbol, name: str) -> None:
+    """Refuse an expression that looks like a function of another variable.
+
+    Without ``var`` an expression is accepted only as a constant: a number
+    times a product of powers of symbols (a gain such as ``K`` or ``2*T``).
+    ``1/(x + 1)`` is refused -- a transfer function in the wrong variable.
+    """
+    if var in expr.free_symbols or not expr.free_symbols:
+        return
+    namesakes = [v for v in expr.free_symbols if v.name == var.name]
+    if namesakes:
+        raise ValueError(
+            f"{name} = {shorten(expr)} contains a symbol named {var.name} that is not the "
+            f"variable {var}: their assumptions differ ({namesakes[0].assumptions0} against "
+            f"{var.assumptions0}); build both with the same sp.Symbol"
+        )
+    if all(
+        f.is_number or (f.as_base_exp()[0].is_Symbol and f.as_base_exp()[1].is_Integer)
+        for f in sp.Mul.make_args(expr)
+    ):
+        return
+    raise ValueError(
+        _wrong_variable_message(expr, var, f"{name} = {shorten(expr)}")
+        + " (only a constant gain may be free of it)"
+    )
 
 
 def check_finite(expr: sp.Expr, name: str) -> None:
@@ -110,9 +169,15 @@ def check_delay(delay, name: str = "delay") -> int:
 
 def _wrong_variable_message(expr: sp.Expr, var: sp.Symbol, what: str) -> str:
     others = sorted(str(s) for s in expr.free_symbols)
+    hint = (
+        f" (a symbol named {var.name} with other assumptions is not {var}: build both with "
+        "the same sp.Symbol)"
+        if var.name in others
+        else ""
+    )
     return (
         f"{what} does not contain the variable {var} (it contains "
-        f"{', '.join(others) if others else 'no symbols'}); wrong variable?"
+        f"{', '.join(others) if others else 'no symbols'}); wrong variable?{hint}"
     )
 
 

@@ -364,6 +364,49 @@ def certified_sign(expr) -> int | None:
     return 0 if sp.simplify(expr) == 0 else None
 
 
+def certified_polynomial_signs(coefficients, points) -> list[int | None]:
+    """Signs of ``sum c_i x^(n-i)`` at rational ``points``, proved by interval Horner.
+
+    ``coefficients`` are real constant expressions, highest first; they are
+    enclosed once per precision and shared by all points (no SymPy
+    arithmetic on 40-digit rationals).  A sign is None when its enclosure
+    keeps containing zero up to 2048 bits or a constant cannot be enclosed.
+
+    >>> import sympy as sp
+    >>> certified_polynomial_signs([1, 0, -sp.exp(-1)], [sp.Rational(3, 5), 1])
+    [-1, 1]
+    """
+    coefficients = [sp.sympify(c) for c in coefficients]
+    points = [sp.Rational(p) for p in points]
+    signs: list[int | None] = [None] * len(points)
+    bits = _START_BITS
+    iv = mpmath.iv
+    while bits <= _MAX_BITS and None in signs:
+        saved = iv.prec
+        try:
+            iv.prec = bits
+            enclosed = [_interval(c, iv) for c in coefficients]
+            for i, point in enumerate(points):
+                if signs[i] is not None:
+                    continue
+                x = iv.mpf(int(point.p)) / iv.mpf(int(point.q))
+                value = iv.mpf(0)
+                for c in enclosed:
+                    value = value * x + c
+                if value.a > 0:
+                    signs[i] = 1
+                elif value.b < 0:
+                    signs[i] = -1
+        except _Unsupported:
+            return signs
+        except (ZeroDivisionError, ValueError):
+            pass
+        finally:
+            iv.prec = saved
+        bits *= 2
+    return signs
+
+
 def _guarded_sign(expr, bits) -> int | None:
     digits = int(bits * 0.30103)
     value = sp.N(expr, digits + 30)

@@ -214,6 +214,7 @@ def inverse_z(F, z, k, form="auto"):
         raise ValueError(f"form must be one of {', '.join(map(repr, FORMS))}, got {form!r}")
     if k in F.free_symbols:
         raise ValueError(f"F = {F} contains the sample index {k}")
+    _checks.check_contains(F, z, "F")
     (F,), restore = _checks.real_symbols([F], exclude={z})  # parameters are real
     (F_abstract,), consts = abstract_constants([F], variables={z})
     num, den = sp.fraction(sp.together(F_abstract))

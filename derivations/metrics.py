@@ -23,10 +23,11 @@ relative to ``y_f``, peak of ``|y|``.
 
 from __future__ import annotations
 
-import math
 from dataclasses import asdict, dataclass
 
 import numpy as np
+
+from . import _checks
 
 __all__ = [
     "StepMetrics",
@@ -38,15 +39,64 @@ __all__ = [
 ]
 
 
-class Verdict(str):
+class Verdict:
     """A metric that has no value, e.g. ``"did not settle"``.
 
-    It is a string, so it prints in tables, and any arithmetic on it fails
-    loudly instead of producing a number.
+    It prints and formats as its text (so it fits in tables) and compares
+    equal to it, but it is not a number and not a ``str``: arithmetic,
+    ``float()`` and numpy arrays refuse it with a ``TypeError`` instead of
+    producing a number or a string array.
+
+    >>> print(DID_NOT_SETTLE), f"{DID_NOT_SETTLE:>16}", DID_NOT_SETTLE == "did not settle"
+    did not settle
+    (None, '  did not settle', True)
+    >>> DID_NOT_SETTLE * 2
+    Traceback (most recent call last):
+    ...
+    TypeError: 'did not settle' is a verdict, not a number: no arithmetic on it
     """
 
-    def __repr__(self) -> str:
-        return str(self)
+    __slots__ = ("text",)
+
+    def __init__(self, text: str) -> None:
+        object.__setattr__(self, "text", str(text))
+
+    def __setattr__(self, name, value):
+        raise AttributeError("a Verdict is immutable")
+
+    def __str__(self) -> str:
+        return self.text
+
+    __repr__ = __str__
+
+    def __format__(self, spec: str) -> str:
+        return format(self.text, spec)
+
+    def __eq__(self, other) -> bool:
+        if isinstance(other, Verdict):
+            return self.text == other.text
+        return isinstance(other, str) and other == self.text
+
+    def __hash__(self) -> int:
+        return hash(self.text)
+
+    def __copy__(self):
+        return self
+
+    def __deepcopy__(self, memo):
+        return self
+
+    def __reduce__(self):
+        return (Verdict, (self.text,))
+
+    def _refuse(self, *args, **kwargs):
+        raise TypeError(f"{self.text!r} is a verdict, not a number: no arithmetic on it")
+
+    __add__ = __radd__ = __sub__ = __rsub__ = __mul__ = __rmul__ = _refuse
+    __truediv__ = __rtruediv__ = __floordiv__ = __rfloordiv__ = _refuse
+    __mod__ = __rmod__ = __pow__ = __rpow__ = __neg__ = __pos__ = __abs__ = _refuse
+    __lt__ = __le__ = __gt__ = __ge__ = __float__ = __int__ = __index__ = _refuse
+    __complex__ = __round__ = __array__ = _refuse
 
 
 #: The settling time of a response whose last sample is outside the band.
@@ -93,11 +143,11 @@ def _validate(t, y, r, band):
         raise ValueError(
             f"t must be strictly increasing (t[{i}] = {t[i]}, t[{i + 1}] = {t[i + 1]})"
         )
-    if not (isinstance(r, (int, float, np.floating, np.integer)) and math.isfinite(r)):
-        raise ValueError(f"reference r must be a finite number, got {r!r}")
+    r = _checks.finite_real(r, "reference r")
+    band = _checks.finite_real(band, "band")
     if not (0 < band < 1):
         raise ValueError(f"band must be between 0 and 1 (a fraction, 0.05 = 5 %), got {band}")
-    return t, y
+    return t, y, r, band
 
 
 def _first_at_or_beyond(y, level, direction):
@@ -143,7 +193,9 @@ def step_metrics(t, y, r, band=0.05, *, final=None, convention="servo-z") -> Ste
         if convention != "python-control":
             raise ValueError("band=None is only meaningful with convention='python-control'")
         band = 0.02
-    t, y = _validate(t, y, r, band)
+    t, y, r, band = _validate(t, y, r, band)
+    if final is not None:
+        final = _checks.finite_real(final, "final")
     if convention == "python-control":
         return _python_control(t, y, r, band, final)
     y0 = float(y[0])

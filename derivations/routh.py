@@ -36,6 +36,12 @@ def routh_array(poly, w, epsilon=sp.Symbol("epsilon", positive=True)):
     >>> routh_array(T*g*w**2 + (2 - 2*T*g)*w + 2 + T*g, w)
     [[T*g, T*g + 2], [-2*T*g + 2, 0], [T*g + 2, 0]]
     """
+    epsilon = _checks.as_expr(epsilon, "epsilon")
+    if not (epsilon.is_positive and (epsilon.is_Symbol or epsilon.is_number)):
+        raise ValueError(
+            f"epsilon must be a positive Symbol (the limit epsilon -> 0+ is taken by the "
+            f"caller) or a positive number, got {epsilon}"
+        )
     a = _coefficients(poly, w)
     n = len(a) - 1
     width = n // 2 + 1

@@ -24,7 +24,13 @@ import mpmath
 import sympy as sp
 
 from . import _checks
-from ._constants import _interval, _Unsupported, abstract_constants, certified_sign
+from ._constants import (
+    _interval,
+    _Unsupported,
+    abstract_constants,
+    certified_polynomial_signs,
+    certified_sign,
+)
 from ._symbolic_stability import symbolic_stable_set
 from .bilinear import bilinear
 from .jury import next_jury_row
@@ -247,10 +253,17 @@ def _certified_real_roots(f: sp.Poly, consts) -> list[sp.Expr]:
         ]
     restored = sp.Add(*(c * _X**i for i, c in enumerate(reversed(values))))
     roots = []
+    points = []
     for centre in real:
         eps = sp.Rational(1, 10**45) * max(1, abs(centre))
-        below = certified_sign(restored.subs(_X, centre - eps))
-        above = certified_sign(restored.subs(_X, centre + eps))
+        points += [centre - eps, centre + eps]
+    signs = certified_polynomial_signs(values, points)
+    signs = [
+        sign if sign is not None else certified_sign(restored.subs(_X, point))
+        for sign, point in zip(signs, points)
+    ]
+    for i, centre in enumerate(real):
+        below, above = signs[2 * i], signs[2 * i + 1]
         if below is None or above is None or below * above >= 0:
             raise ValueError(
                 f"cannot certify the stability boundary near {sp.N(centre, 12)} "
@@ -264,7 +277,7 @@ def _certified_real_roots(f: sp.Poly, consts) -> list[sp.Expr]:
 _X = sp.Dummy("x")
 
 
-def _factors_in(expr: sp.Expr, x: sp.Symbol) -> list[sp.Expr]:
+def _factors_in(expr: sp.Expr, x: sp.Symbol) -> list[sp.Poly]:
     """Factors of ``expr`` in ``x`` worth having exactly, cheaply.
 
     Rational coefficients: the full factorisation.  Coefficients in the
@@ -276,9 +289,9 @@ def _factors_in(expr: sp.Expr, x: sp.Symbol) -> list[sp.Expr]:
     """
     poly = sp.Poly(expr, x)
     if poly.domain.is_ZZ or poly.domain.is_QQ or poly.degree() <= 2:
-        return [f for f, _ in sp.factor_list(expr, x)[1]]
+        return [sp.Poly(f, x) for f, _ in sp.factor_list(expr, x)[1]]
     (power,), rest = poly.terms_gcd()
-    return ([x] if power else []) + [rest.as_expr()]
+    return ([sp.Poly(x, x)] if power else []) + [rest]
 
 
 def _real_roots(expr: sp.Expr, x: sp.Symbol, consts) -> list[sp.Expr]:
@@ -291,8 +304,8 @@ def _real_roots(expr: sp.Expr, x: sp.Symbol, consts) -> list[sp.Expr]:
     if not expr.has(x):
         return []
     roots = []
-    for factor in _factors_in(expr, x):
-        f = sp.Poly(factor, x)
+    for f in _factors_in(expr, x):
+        factor = f.as_expr()
         if f.degree() < 1:
             continue
         if f.degree() == 1:

@@ -24,4 +24,5 @@ def step_response(H, z, k, r=1, form="auto"):
     z = _checks.as_symbol(z, "z")
     r = _checks.exact(r, "r")
     H = _checks.exact(H, "H")
+    _checks.check_contains(H, z, "H")
     return inverse_z(H * r * z / (z - 1), z, k, form=form)

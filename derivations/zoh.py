@@ -55,6 +55,11 @@ def _split_delay(G: sp.Expr, s: sp.Symbol, T: sp.Expr) -> tuple[sp.Expr, int]:
         if sp.simplify(exponent - coeff * s) != 0 or s in coeff.free_symbols:
             raise ValueError(f"G contains {e}, which is not a transport delay exp(-L*s)")
         n = sp.simplify(-coeff / T)
+        if n.is_negative or coeff.is_positive:
+            raise ValueError(
+                f"G contains {e}, a time advance (negative delay L = {shorten(-coeff)}): "
+                "the plant is not causal and has no pulse transfer function"
+            )
         if not (n.is_integer and n.is_nonnegative):
             raise ValueError(
                 f"G contains the delay {e}: L/T = {n} is not a whole number of samples. "
@@ -331,6 +336,7 @@ def zoh_discretize(G, s, z, T, delay=0):
     G = _checks.exact(G, "G")
     if z in G.free_symbols:
         raise ValueError(f"G = {G} contains {z}; it must be a function of {s} only")
+    _checks.check_contains(G, s, "G")
     G, transport = _split_delay(G, s, T)
     num, den = _checks.as_rational_function(G, s, "G")
     if num.degree() > den.degree():

@@ -1,16 +1,25 @@
 """Bad input fails with a short ValueError/TypeError naming the problem."""
 
+import copy
+import pickle
+
+import numpy as np
 import pytest
 import sympy as sp
 from conftest import T, g, k, s, w, z
 
 from derivations import (
+    DID_NOT_RISE,
+    DID_NOT_SETTLE,
     bilinear,
+    characteristic_polynomial,
     closed_loop,
     inverse_z,
+    is_schur_stable,
     jury_conditions,
     routh_array,
     stable_interval,
+    step_metrics,
     step_response,
     zoh_discretize,
 )
@@ -84,3 +93,218 @@ def test_closed_loop_without_loop():
 def test_step_response_not_rational():
     with pytest.raises(ValueError, match="not a rational function"):
         step_response(sp.exp(z), z, k)
+
+
+# ---------------------------------------------------------------------------
+# issue 12: the library's arguments -- every refusal names the argument
+# ---------------------------------------------------------------------------
+
+x = sp.Symbol("x")
+half = sp.Rational(1, 2)
+
+
+@pytest.mark.parametrize(
+    "G, error, message",
+    [
+        (sp.exp(s) / (s + 1), ValueError, "time advance.*not causal"),
+        (sp.exp(2 * T * s) / s, ValueError, "time advance.*not causal"),
+        (1 / (x + 1), ValueError, "G = 1/\\(x \\+ 1\\) does not contain the variable s.*wrong"),
+        (x / (x**2 + 1), ValueError, "does not contain the variable s"),
+        (None, TypeError, "G must be a SymPy expression"),
+        ([1, 2], TypeError, "G must be a SymPy expression"),
+        (b"1/s", TypeError, "G must be"),
+        (1 / (s + sp.nan), ValueError, "non-finite"),
+        (sp.Symbol("s", positive=True) / 1, ValueError, "named s that is not the variable"),
+    ],
+)
+def test_zoh_refuses_plants_that_are_not_transfer_functions_in_s(G, error, message):
+    with pytest.raises(error, match=message):
+        zoh_discretize(G, s, z, T)
+
+
+@pytest.mark.parametrize("G", [sp.Integer(3), g, 2 * g * T, sp.Poly(1, s).as_expr() * g])
+def test_zoh_accepts_a_constant_gain(G):
+    assert sp.simplify(zoh_discretize(G, s, z, T) - G) == 0
+
+
+def test_a_poly_is_accepted_where_an_expression_is():
+    assert zoh_discretize(1 / s, s, z, T) == T / (z - 1)
+    assert stable_interval(sp.Poly(z**2 - z + g * T, z), z, g) == sp.Interval.open(0, 1 / T)
+    assert len(jury_conditions(sp.Poly(z**2 - z + half, z), z)) == 3
+    assert routh_array(sp.Poly(w**2 + 2 * w + 1, w), w)[0] == [1, 1]
+    assert bilinear(sp.Poly(z - half, z), z, w) == bilinear(z - half, z, w)
+
+
+@pytest.mark.parametrize(
+    "args, error, message",
+    [
+        ((1 / (s - 1), z, k), ValueError, "F = 1/\\(s - 1\\) does not contain the variable z"),
+        ((z / (z - half), z, z), ValueError, "k must be a symbol other than z"),
+        ((z / (z - half), "z", k), TypeError, "z must be a SymPy Symbol"),
+        ((z / (z - half), z, "k"), TypeError, "k must be a SymPy Symbol"),
+        (("z/(z-1)", z, k), TypeError, "string"),
+        ((z**2 / (z - 1), z, k), ValueError, "improper"),
+        ((k * z / (z - 1), z, k), ValueError, "contains the sample index"),
+        ((sp.sin(z), z, k), ValueError, "not a rational function"),
+        ((z / (z - sp.nan), z, k), ValueError, "non-finite"),
+    ],
+)
+def test_inverse_z_bad_input(args, error, message):
+    with pytest.raises(error, match=message):
+        inverse_z(*args)
+
+
+def test_inverse_z_bad_form():
+    with pytest.raises(ValueError, match="form must be one of"):
+        inverse_z(z / (z - half), z, k, form="closed")
+
+
+def test_inverse_z_of_a_constant_is_an_impulse():
+    assert inverse_z(3 * g, z, k) == 3 * g * sp.KroneckerDelta(0, k)
+
+
+def test_a_namesake_symbol_is_explained():
+    z_real = sp.Symbol("z", real=True)
+    with pytest.raises(ValueError, match="named z with other assumptions"):
+        jury_conditions(z_real**2 - half, z)
+
+
+# -- step_metrics and its verdicts ---------------------------------------------
+
+_t = np.linspace(0.0, 10.0, 101)
+_y = 1 - np.exp(-_t)
+
+
+@pytest.mark.parametrize(
+    "kwargs, error, message",
+    [
+        (dict(final=float("nan")), ValueError, "final must be a finite number"),
+        (dict(final=float("inf")), ValueError, "final must be a finite number"),
+        (dict(final="1"), TypeError, "final must be a number, not the string"),
+        (dict(final=[1.0]), TypeError, "final must be a number"),
+        (dict(r=float("nan")), ValueError, "reference r must be a finite number"),
+        (dict(r="1"), TypeError, "reference r must be a number, not the string"),
+        (dict(r=None), TypeError, "reference r must be a number"),
+        (dict(r=[1.0, 2.0]), TypeError, "reference r must be a number"),
+        (dict(r=np.array([1.0, 2.0])), TypeError, "reference r must be a single number"),
+        (dict(r=sp.I), ValueError, "reference r must be a finite real number"),
+        (dict(r=g), ValueError, "reference r must be a finite real number"),
+        (dict(r=True), TypeError, "reference r must be a number"),
+        (dict(band="0.05"), TypeError, "band must be a number, not the string"),
+        (dict(band=0), ValueError, "band must be between 0 and 1"),
+        (dict(band=1.5), ValueError, "band must be between 0 and 1"),
+        (dict(band=float("nan")), ValueError, "band must be a finite number"),
+        (dict(t=_t[::-1]), ValueError, "t must be strictly increasing"),
+        (dict(t=_t[:-1]), ValueError, "equal length"),
+        (dict(y=np.full(101, np.nan)), ValueError, "finite"),
+        (dict(t=_t[:1], y=_y[:1]), ValueError, "at least two samples"),
+        (dict(convention="scipy"), ValueError, "convention must be"),
+    ],
+)
+def test_step_metrics_bad_input(kwargs, error, message):
+    args = dict(t=_t, y=_y, r=1.0)
+    args.update(kwargs)
+    with pytest.raises(error, match=message):
+        step_metrics(**args)
+
+
+@pytest.mark.parametrize("r", [1, 1.0, np.float64(1), np.array(1.0), sp.Integer(1), sp.Float(1)])
+def test_step_metrics_takes_any_real_number_type(r):
+    assert step_metrics(_t, _y, r) == step_metrics(_t, _y, 1.0)
+
+
+@pytest.mark.parametrize(
+    "use",
+    [
+        lambda v: v * 2,
+        lambda v: 2 * v,
+        lambda v: v + 1.0,
+        lambda v: 1.0 + v,
+        lambda v: v - 1,
+        lambda v: v / 2,
+        lambda v: -v,
+        lambda v: abs(v),
+        lambda v: float(v),
+        lambda v: int(v),
+        lambda v: round(v),
+        lambda v: v < 1.0,
+        lambda v: max(1.0, v),
+        lambda v: np.array([1.0, v]),
+        lambda v: np.asarray(v, dtype=float),
+        lambda v: np.mean([1.0, v]),
+    ],
+)
+def test_arithmetic_on_a_verdict_fails_loudly(use):
+    for verdict in (DID_NOT_SETTLE, DID_NOT_RISE):
+        with pytest.raises(TypeError, match="is a verdict, not a number"):
+            use(verdict)
+
+
+def test_a_verdict_still_prints_and_compares():
+    assert f"{DID_NOT_SETTLE}" == "did not settle" == DID_NOT_SETTLE
+    assert f"{DID_NOT_RISE:>20}" == f"{'did not reach 90 %':>20}"
+    assert copy.deepcopy(DID_NOT_SETTLE) is DID_NOT_SETTLE
+    assert pickle.loads(pickle.dumps(DID_NOT_SETTLE)) == DID_NOT_SETTLE
+
+
+# -- Routh, Jury, Schur: numbers, never strings ----------------------------------
+
+
+@pytest.mark.parametrize(
+    "epsilon, error, message",
+    [
+        (0, ValueError, "epsilon must be a positive Symbol"),
+        (-1, ValueError, "epsilon must be a positive Symbol"),
+        (sp.Symbol("e"), ValueError, "epsilon must be a positive Symbol"),
+        ("0.1", TypeError, "epsilon must be .*not the string"),
+        (sp.nan, ValueError, "non-finite"),
+    ],
+)
+def test_routh_epsilon_must_be_positive(epsilon, error, message):
+    with pytest.raises(error, match=message):
+        routh_array(w**4 + w**3 + 2 * w**2 + 2 * w + 1, w, epsilon=epsilon)
+
+
+@pytest.mark.parametrize(
+    "coefficients, error, message",
+    [
+        ([float("nan"), 1], ValueError, "coefficients\\[0\\].*non-finite"),
+        ([1, float("inf")], ValueError, "coefficients\\[1\\].*non-finite"),
+        (["1", "0.5"], TypeError, "coefficients\\[0\\].*strings are never evaluated"),
+        ([1, "__import__('os').system('true')"], TypeError, "strings are never evaluated"),
+        ("1, 0.5", TypeError, "must be a sequence of numbers"),
+        (5, TypeError, "must be a sequence of numbers"),
+        ([], ValueError, "the polynomial is zero"),
+        ([0, 0], ValueError, "the polynomial is zero"),
+        ([1, None], TypeError, "coefficients\\[1\\]"),
+        ([1, g], (TypeError, ValueError), "coefficients\\[1\\]"),
+    ],
+)
+def test_is_schur_stable_bad_input(coefficients, error, message):
+    with pytest.raises(error, match=message):
+        is_schur_stable(coefficients)
+
+
+@pytest.mark.parametrize(
+    "call, error, message",
+    [
+        (lambda: jury_conditions("z**2 - 1/2", z), TypeError, "poly must be .*string"),
+        (lambda: jury_conditions(sp.Integer(3), z), ValueError, "does not contain the variable"),
+        (lambda: jury_conditions(z**2 + sp.nan, z), ValueError, "non-finite"),
+        (lambda: stable_interval(z**2 - z + g * T, z, z), ValueError, "other than z"),
+        (lambda: stable_interval(z**2 - z + g * T, z, "g"), TypeError, "param must be"),
+        (lambda: stable_interval(z**2 - sp.I * z + g, z, g), ValueError, "complex coefficients"),
+        (lambda: stable_interval(z**2 - z + sp.sqrt(g), z, g), ValueError, "not a polynomial"),
+        (lambda: bilinear("z - 1/2", z, w), TypeError, "string"),
+        (lambda: bilinear(z - half, z, z), ValueError, "w"),
+        (lambda: closed_loop("g", T / (z - 1), z), TypeError, "C must be .*string"),
+        (lambda: closed_loop(g, T / (z - 1), "z"), TypeError, "z must be a SymPy Symbol"),
+        (lambda: closed_loop(g, sp.sin(z), z), ValueError, "not a rational function"),
+        (lambda: characteristic_polynomial(g, 1 / (z - z), z), ValueError, "non-finite|zero"),
+        (lambda: step_response(z / (z - 1), z, z), ValueError, "other than z"),
+        (lambda: step_response(1 / (s - 1), z, k), ValueError, "does not contain the variable z"),
+    ],
+)
+def test_core_functions_name_the_bad_argument(call, error, message):
+    with pytest.raises(error, match=message):
+        call()
