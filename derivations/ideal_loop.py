@@ -35,10 +35,18 @@ __all__ = ["loop_poles", "spectral_radius", "ideal_step", "metrics_against_gain"
 
 
 def loop_poles(x: float, delay: int = 1) -> np.ndarray:
-    """Poles of the loop, the roots of ``z^{d+1} - z^d + x`` (numeric)."""
+    """Poles of the loop, the roots of ``z^{d+1} - z^d + x`` (numeric).
+
+    For ``d = 0`` the polynomial is ``z - 1 + x``: the single pole ``1 - x``.
+
+    >>> loop_poles(0.7, delay=0), loop_poles(1.5, delay=0)
+    (array([0.3]), array([-0.5]))
+    """
     d = check_delay(delay)
     coeffs = np.zeros(d + 2)
-    coeffs[0], coeffs[1], coeffs[-1] = 1.0, -1.0, x
+    coeffs[0] = 1.0
+    coeffs[1] -= 1.0
+    coeffs[-1] += x  # for d = 0 the constant term is -1 + x (the same entry)
     return np.roots(coeffs)
 
 
