@@ -12,7 +12,24 @@
 --   screen resolution (9 in at 100 dpi) fills the line; smaller ones keep
 --   their proportion, so every figure's lettering prints at the same size.
 -- * Display math ending in \tag{N} becomes a Typst equation numbered (N),
---   since pandoc's Typst writer drops \tag.
+--   since pandoc's Typst writer drops \tag.  The tag is passed to Typst as
+--   an escaped string, never as code.
+--
+-- Safety (the notebook is untrusted input; tools/build_handouts.py acts on
+-- what this filter reports in the file named by $SERVOZ_REPORT):
+-- * Raw Typst in the input (a raw cell, a {=typst} block) is never passed
+--   through: it is replaced by a visible note.
+-- * A raw HTML block (in a Markdown cell or a Markdown output) is read as
+--   HTML (tables, lists, emphasis) and the Markdown inside it as Markdown,
+--   so its text is kept; an inline <img> is read as an image; other inline
+--   HTML tags are dropped (their text is kept).
+-- * An image is either one of the notebook's own (an output figure, a cell
+--   attachment) or a file inside the notebook's folder (pandoc's first
+--   --resource-path), named by a relative path.  URLs, absolute paths,
+--   paths leaving the folder, %-escapes and missing files are replaced by a
+--   placeholder and reported as "refused"; accepted files are reported as
+--   "image" so that the builder can check that no symbolic link leaves the
+--   folder.  The builder fails on any refusal.
 
 local function strip_latex_output(text)
   local body = text:gsub("^%s*%$+", ""):gsub("%$+%s*$", "")
@@ -82,14 +99,127 @@ local function estimated_lines(blocks)
   return lines
 end
 
+local REPORT = os.getenv("SERVOZ_REPORT")
+
+local function report(kind, cell, src, reason)
+  if REPORT then
+    local f = io.open(REPORT, "a")
+    local clean = function(s) return (s:gsub("[%c]", " ")) end
+    f:write(kind, "\t", cell, "\t", clean(src), "\t", clean(reason or ""), "\n")
+    f:close()
+  end
+end
+
+local function folder()
+  local paths = PANDOC_STATE.resource_path
+  return (paths and paths[1]) or "."
+end
+
+local function refusal(src)
+  if src:match("^%a[%w+.-]*:") then
+    return "a URL (only image files in the notebook's folder are allowed)"
+  elseif src:match("^[/\\]") or src:match("^%a:") then
+    return "an absolute path (only image files in the notebook's folder are allowed)"
+  elseif src:find("[%%\\\0]") then
+    return "a path with %-escapes or backslashes (rename the file)"
+  end
+  local depth = 0
+  for part in src:gmatch("[^/]+") do
+    if part == ".." then
+      depth = depth - 1
+      if depth < 0 then
+        return "outside the notebook's folder (only image files in it or below are allowed)"
+      end
+    elseif part ~= "." then
+      depth = depth + 1
+    end
+  end
+  if depth == 0 then
+    return "not a file name"
+  end
+  local f = io.open(folder() .. "/" .. src, "rb")
+  if not f then
+    return "not found in the notebook's folder " .. folder()
+  end
+  f:close()
+  return nil
+end
+
+local function safe_cell(div, index)
+  -- first read raw HTML blocks (their Markdown included), then check what results
+  local function reread(el)
+    for _, inline in ipairs(el.content) do
+      if inline.t ~= "Str" and inline.t ~= "Space" and inline.t ~= "SoftBreak" then
+        return nil
+      end
+    end
+    local blocks = pandoc.read(pandoc.utils.stringify(el), "markdown").blocks
+    if #blocks == 1 and (blocks[1].t == "Para" or blocks[1].t == "Plain") then
+      el.content = blocks[1].content
+      return el
+    end
+  end
+  div = pandoc.walk_block(div, {
+    RawBlock = function(raw)
+      if raw.format == "html" then
+        local html = pandoc.walk_block(pandoc.Div(pandoc.read(raw.text, "html").blocks),
+          { Para = reread, Plain = reread })
+        return html.content
+      end
+    end,
+    RawInline = function(raw)
+      -- an inline <img> is read as an image (checked below); other inline tags are dropped
+      if raw.format == "html" and raw.text:match("^<[Ii][Mm][Gg][%s/>]") then
+        local blocks = pandoc.read(raw.text, "html").blocks
+        if #blocks == 1 and blocks[1].content then
+          return blocks[1].content
+        end
+      end
+    end,
+  })
+  local function note(text)
+    return pandoc.Emph({ pandoc.Str("(" .. text .. ")") })
+  end
+  return pandoc.walk_block(div, {
+    RawBlock = function(raw)
+      if raw.format:lower():find("typst") then
+        return pandoc.Para({ note("raw Typst not shown in the PDF") })
+      end
+    end,
+    RawInline = function(raw)
+      if raw.format:lower():find("typst") then
+        return note("raw Typst not shown in the PDF")
+      end
+    end,
+    Image = function(img)
+      if pandoc.mediabag.lookup(img.src) then
+        return nil  -- an output figure or an attachment: inside the notebook
+      end
+      local reason = refusal(img.src)
+      if reason then
+        report("refused", index, img.src, reason)
+        return note("image not shown: " .. img.src)
+      end
+      report("image", index, img.src)
+      return nil
+    end,
+  })
+end
+
+local cell_index = 0
+
 function Div(div)
   if div.classes:includes("output") then
     return choose_output(div)
   end
-  if div.classes:includes("cell") and div.classes:includes("code") then
-    if has_tag(div, "hide-cell") then
+  if div.classes:includes("cell") then
+    cell_index = cell_index + 1
+    if div.classes:includes("code") and has_tag(div, "hide-cell") then
       return {}
     end
+    div = safe_cell(div, cell_index)
+  end
+  if div.classes:includes("cell") and div.classes:includes("code") then
     if has_tag(div, "hide-input") then
       local kept = {}
       for _, block in ipairs(div.content) do
@@ -102,6 +232,9 @@ function Div(div)
     if #div.content > 0 and estimated_lines(div.content) <= PAGE_LINES then
       return { pandoc.RawBlock("typst", "#block(breakable: false)["), div, pandoc.RawBlock("typst", "]") }
     end
+    return div
+  end
+  if div.classes:includes("cell") then
     return div
   end
 end
@@ -128,8 +261,9 @@ function Math(m)
   end
   local doc = pandoc.Pandoc({ pandoc.Plain({ pandoc.Math("DisplayMath", body) }) })
   local typst = pandoc.write(doc, "typst"):gsub("%s+$", "")
+  local label = ("(" .. tag .. ")"):gsub("[%c]", " "):gsub("\\", "\\\\"):gsub('"', '\\"')
   return pandoc.RawInline("typst",
-    '#[#set math.equation(numbering: _ => "(' .. tag .. ')"); ' .. typst .. "]")
+    '#[#set math.equation(numbering: _ => "' .. label .. '"); ' .. typst .. "]")
 end
 
 -- Math inside a Markdown output is read after the Math pass above, so the

@@ -12,21 +12,41 @@ table), and the ``typst`` wheel compiles it with ``handouts/style.typ`` and
 the IPAexGothic font of ``matplotlib-fontja``.  System fonts are ignored and
 the timestamp is the last commit's, so a rebuild gives identical bytes.
 
-A notebook that fails to execute, or a Typst error or warning, stops the
-build with exit status 1 and a message naming the notebook (and the cell);
-the failed notebook's old PDF and the combined PDF are removed so that no
-stale file passes for a good one.  Every PDF is written atomically.
+Before typesetting, each notebook's outputs are made printable (``prepare``):
+an output longer than 60 lines is cut with a note ("… 9,940 more lines"), a
+line longer than 400 characters likewise ("… 9,999,600 more characters");
+a cell keeps at most 30 outputs; terminal colour codes, carriage-return
+overwrites and control characters are removed; an output that only has
+HTML, JavaScript or a widget prints a note ("(HTML output not shown in the
+PDF)") instead of its Python repr; a LaTeX or Markdown rendering larger
+than 20,000 characters falls back to the (cut) plain text.  An image in a
+Markdown cell must be a file in the notebook's folder (or below it) named
+by a relative path: URLs, absolute paths and paths leaving the folder are
+refused.  Raw Typst in a notebook is never passed through, and equation
+tags reach Typst as escaped strings.
+
+Every failure is one line on stderr naming the notebook (and the cell or
+file), with no Python traceback; the failed notebook's old PDF, its
+intermediate files and the combined PDF are removed, so that no stale file
+passes for a good one, and every PDF is written atomically.  Exit status 1:
+a notebook failed when executed (a cell raised, ran longer than
+``--timeout`` seconds, or killed the kernel).  Exit status 2: everything
+else -- a bad option, a file that is not a valid notebook, a refused image,
+a saved error output with ``--stored`` (unless the cell is tagged
+``raises-exception``), a pandoc or Typst error or warning.
 """
 
 from __future__ import annotations
 
 import argparse
+import copy
 import datetime as dt
 import os
 import re
 import shutil
 import subprocess
 import sys
+import tempfile
 import time
 from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
@@ -34,6 +54,7 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT / "tools"))
 
+import nbformat  # noqa: E402
 import run_notebooks  # noqa: E402
 
 from derivations._atomic import write_bytes_atomically  # noqa: E402
@@ -43,8 +64,157 @@ COMBINED = "servo-z_handouts.pdf"
 NAME = re.compile(r"^\d\d_[A-Za-z0-9_]+\.ipynb$")
 
 
+MAX_LINES = 60  # lines kept of one output
+MAX_LINE_CHARS = 400  # characters kept of one output line (4 printed lines)
+MAX_OUTPUTS = 30  # outputs kept of one cell
+MAX_RICH_CHARS = 20_000  # larger text/latex or text/markdown: use the plain text
+PANDOC_TIMEOUT = 300  # s; pandoc only ever sees cut outputs, so this is a safety net
+IMAGE_TYPES = ("image/png", "image/jpeg", "image/gif", "image/svg+xml")
+OBJECT_REPR = re.compile(r"<[\w.]+ object(?: at 0x[0-9a-fA-F]+)?>")
+CONTROL = re.compile(r"[\x00-\x08\x0b-\x1f\x7f]")
+LONG_RUN = re.compile(r"\S{60,}")  # typst cannot wrap a run without spaces: allow breaks in it
+BREAK = "\u200b"  # zero-width space: a line-break opportunity, invisible
+SVG_EXTERNAL = re.compile(r"""href\s*=\s*["'](?!data:|#)""")
+
+
 class BuildError(RuntimeError):
     """The build cannot go on; the message names the notebook or option."""
+
+
+def _n(count: int, word: str) -> str:
+    return f"{count:,} {word}{'' if count == 1 else 's'}"
+
+
+def _clean_line(line: str) -> str:
+    line = run_notebooks.strip_ansi(line)
+    if "\r" in line:  # a terminal shows what was written after the last carriage return
+        line = line.rstrip("\r").rsplit("\r", 1)[-1]
+    while "\b" in line:  # a backspace erases the character before it
+        i = line.index("\b")
+        line = line[: max(i - 1, 0)] + line[i + 1 :]
+    return CONTROL.sub("", line).replace("\t", "    ")
+
+
+def _breakable(match: re.Match) -> str:
+    run = match.group(0)
+    return BREAK.join(run[i : i + 10] for i in range(0, len(run), 10))
+
+
+def cut_text(text: str) -> str:
+    """Printable text of one output: cleaned, at most MAX_LINES lines of MAX_LINE_CHARS.
+
+    >>> cut_text("a\\n" * 100).splitlines()[-1]
+    '… 40 more lines (cut for the handout)'
+    >>> cut_text("\\x1b[31mred\\x1b[0m " + "x" * 500).replace(BREAK, "")[396:]
+    'xxxx … 104 more characters (cut for the handout)'
+    """
+    ends_with_newline = text.endswith("\n")
+    parts = text.split("\n", MAX_LINES)
+    rest = 0
+    if len(parts) > MAX_LINES:
+        rest = parts.pop().count("\n") + 1
+        if ends_with_newline:
+            rest -= 1
+    elif ends_with_newline:
+        parts.pop()
+    lines = []
+    for line in parts:
+        line = _clean_line(line)
+        if len(line) > MAX_LINE_CHARS:
+            cut = len(line) - MAX_LINE_CHARS
+            line = f"{line[:MAX_LINE_CHARS]} … {_n(cut, 'more character')} (cut for the handout)"
+        lines.append(LONG_RUN.sub(_breakable, line))
+    if rest > 0:
+        lines.append(f"… {_n(rest, 'more line')} (cut for the handout)")
+    return "\n".join(lines) + ("\n" if ends_with_newline or rest else "")
+
+
+def _text(value) -> str:
+    return "".join(value) if isinstance(value, list) else str(value)
+
+
+def _printable_data(data: dict) -> dict:
+    """The renderings of one rich output that the handout can show, made safe."""
+    kept = {}
+    images = [k for k in IMAGE_TYPES if k in data]
+    for key in images:
+        if key == "image/svg+xml":
+            if len(images) > 1 or SVG_EXTERNAL.search(_text(data[key])):
+                continue  # a raster copy is safer; an SVG must not load outside files
+        kept[key] = data[key]
+    for key in ("text/latex", "text/markdown"):
+        if key in data and len(_text(data[key])) <= MAX_RICH_CHARS:
+            kept[key] = _text(data[key])
+    plain = _text(data.get("text/plain", ""))
+    if not kept:
+        others = [k for k in data if k != "text/plain"]
+        if "application/vnd.jupyter.widget-view+json" in data:
+            plain = "(interactive widget not shown in the PDF)"
+        elif others and (not plain.strip() or OBJECT_REPR.fullmatch(plain.strip())):
+            kind = "HTML" if "text/html" in data else others[0]
+            plain = f"({kind} output not shown in the PDF)"
+        elif not plain.strip() and not others:
+            return {}
+    kept["text/plain"] = cut_text(plain) if plain else plain
+    return kept
+
+
+def prepare(nb, name: str, stored: bool):
+    """A copy of ``nb`` whose outputs the handout can print (see the module docstring).
+
+    Raises BadNotebook for a saved error output when ``stored`` (a cell
+    tagged ``raises-exception`` may keep one: its traceback is printed).
+    """
+    nb = copy.deepcopy(nb)
+    for index, cell in enumerate(nb.cells, start=1):
+        if cell.get("cell_type") != "code":
+            continue
+        allowed = "raises-exception" in cell.get("metadata", {}).get("tags", [])
+        outputs = []
+        for out in cell.get("outputs", []):
+            kind = out.get("output_type")
+            if kind == "error":
+                if not allowed:
+                    what = f"{out.get('ename')}: {run_notebooks.strip_ansi(str(out.get('evalue')))}"
+                    raise run_notebooks.BadNotebook(
+                        f"{name}: {run_notebooks.cell_label(nb, index)} holds a saved error "
+                        f"output ({run_notebooks.one_line(what, 200)}); re-run the notebook "
+                        "(make notebooks), or tag the cell raises-exception if the error is meant"
+                    )
+                text = "\n".join(_text(line) for line in out.get("traceback", [])) + "\n"
+                out = {"output_type": "stream", "name": "stderr", "text": text}
+                kind = "stream"
+            if kind == "stream":
+                text = _text(out.get("text", ""))
+                last = outputs[-1] if outputs else None
+                if last and last["output_type"] == "stream" and last["name"] == out.get("name"):
+                    last["text"] += text  # one block per stream, cut once
+                else:
+                    outputs.append(
+                        {"output_type": "stream", "name": out.get("name", "stdout"), "text": text}
+                    )
+            elif kind in ("execute_result", "display_data"):
+                data = _printable_data(out.get("data", {}))
+                if data:
+                    out["data"] = nbformat.from_dict(data)
+                    out["metadata"] = {
+                        k: v for k, v in out.get("metadata", {}).items() if k in data
+                    }
+                    outputs.append(out)
+        for out in outputs:
+            if out["output_type"] == "stream":
+                out["text"] = cut_text(out["text"])
+        if len(outputs) > MAX_OUTPUTS:
+            dropped = len(outputs) - MAX_OUTPUTS
+            outputs = outputs[:MAX_OUTPUTS] + [
+                {
+                    "output_type": "stream",
+                    "name": "stdout",
+                    "text": f"… {_n(dropped, 'more output')} (cut for the handout)\n",
+                }
+            ]
+        cell["outputs"] = [nbformat.from_dict(o) for o in outputs]
+    return nb
 
 
 def pandoc_path() -> str:
@@ -77,8 +247,14 @@ def version_and_date() -> tuple[str, str, int]:
     return (f"{version} ({commit})" if commit else version), date, stamp
 
 
-def to_typst(notebook: Path, typ_dir: Path) -> Path:
-    """Convert one executed notebook to a Typst body (figures into media/<stem>/)."""
+def to_typst(notebook: Path, typ_dir: Path, folder: Path | None = None) -> Path:
+    """Convert one prepared notebook to a Typst body (figures into media/<stem>/).
+
+    ``folder`` is the source notebook's folder: images in its Markdown cells
+    are looked up there, and only there.
+    """
+    folder = (folder or notebook.parent).resolve()
+    name = f"{notebook.stem}.ipynb"
     target = typ_dir / f"{notebook.stem}.typ"
     media = Path("media") / notebook.stem
     shutil.rmtree(typ_dir / media, ignore_errors=True)
@@ -90,6 +266,7 @@ def to_typst(notebook: Path, typ_dir: Path) -> Path:
         "typst",
         "--ipynb-output=all",
         "--columns=1000",
+        f"--resource-path={folder}",
         "--lua-filter",
         str(HANDOUTS / "outputs.lua"),
         f"--extract-media={media.as_posix()}",
@@ -97,11 +274,36 @@ def to_typst(notebook: Path, typ_dir: Path) -> Path:
         "--output",
         target.name,
     ]
-    proc = subprocess.run(cmd, cwd=typ_dir, capture_output=True, text=True)
+    with tempfile.TemporaryDirectory(prefix="servo-z-") as tmp:
+        report = Path(tmp) / "report.tsv"
+        report.touch()
+        try:
+            proc = subprocess.run(
+                cmd,
+                cwd=typ_dir,
+                capture_output=True,
+                text=True,
+                errors="replace",
+                timeout=PANDOC_TIMEOUT,
+                env={**os.environ, "SERVOZ_REPORT": str(report)},
+            )
+        except subprocess.TimeoutExpired:
+            raise BuildError(f"{name}: pandoc took longer than {PANDOC_TIMEOUT} s") from None
+        lines = report.read_text(encoding="utf-8", errors="replace").splitlines()
+    for line in lines:
+        kind, cell, src, reason = (line.split("\t") + ["", "", "", ""])[:4]
+        if kind == "image":
+            path = folder / src
+            if not path.resolve().is_relative_to(folder):
+                reason = "a link to a file outside the notebook's folder"
+            elif not path.is_file():
+                reason = "not a file"
+            else:
+                continue
+        raise BuildError(f"{name}: cell {cell}: image {src!r} refused: {reason}")
     if proc.returncode != 0 or proc.stderr.strip():
-        raise BuildError(
-            f"{notebook.name}: pandoc failed: {proc.stderr.strip() or proc.returncode}"
-        )
+        detail = run_notebooks.one_line(proc.stderr.strip() or f"exit status {proc.returncode}")
+        raise BuildError(f"{name}: pandoc failed: {detail}")
     return target
 
 
@@ -141,10 +343,10 @@ def compile_pdf(source: Path, stamp: int) -> tuple[bytes, int]:
             pdf_tags=False,
         )
     except typst.TypstError as exc:
-        detail = (getattr(exc, "diagnostic", "") or str(exc)).strip()
+        detail = run_notebooks.one_line((getattr(exc, "diagnostic", "") or str(exc)).strip())
         raise BuildError(f"{source.name}: typst error: {detail}") from None
     if warnings:
-        text = "; ".join(str(w) for w in warnings)
+        text = run_notebooks.one_line("; ".join(str(w) for w in warnings))
         raise BuildError(f"{source.name}: typst warning (treated as an error): {text}")
     return pdf, len(re.findall(rb"/Type\s*/Page(?![s\w])", pdf))
 
@@ -164,6 +366,12 @@ def _parse(argv):
         "--stored", action="store_true", help="do not execute; typeset the stored outputs"
     )
     p.add_argument("--jobs", type=int, default=2, help="notebooks executed in parallel (default 2)")
+    p.add_argument(
+        "--timeout",
+        type=run_notebooks.positive_int,
+        default=run_notebooks.TIMEOUT,
+        help=f"seconds a cell may run (default {run_notebooks.TIMEOUT})",
+    )
     p.add_argument(
         "--no-combined",
         action="store_true",
@@ -197,52 +405,87 @@ def _show(path: Path) -> str:
         return str(path)
 
 
-def _remove_stale(out: Path, names: list[str]) -> None:
+def _remove_stale(out: Path, stem: str | None) -> None:
+    """Remove a failed notebook's PDF and intermediate files, and the combined PDF."""
+    names = [COMBINED]
+    if stem is not None:
+        names += [
+            f"{stem}.pdf",
+            f"executed/{stem}.ipynb",
+            f"typst/{stem}.ipynb",
+            f"typst/{stem}.typ",
+            f"typst/{stem}.main.typ",
+        ]
+        shutil.rmtree(out / "typst" / "media" / stem, ignore_errors=True)
     for name in names:
         path = out / name
-        if path.exists():
+        if path.is_file():
             path.unlink()
-            print(f"removed stale {path}", file=sys.stderr)
+            if path.suffix == ".pdf":
+                print(f"removed stale {path}", file=sys.stderr)
+
+
+def _fail(out: Path, label: str, stem: str | None, exc: Exception) -> int:
+    print(f"{label}: FAILED", flush=True)
+    print(f"error: {run_notebooks.one_line(exc, 2000)}", file=sys.stderr)
+    _remove_stale(out, stem)
+    return 1 if isinstance(exc, run_notebooks.NotebookError) else 2
 
 
 def main(argv=None) -> int:
     args, paths = _parse(argv)
     out = args.out.resolve()
+    try:
+        return _build(args, paths, out)
+    except KeyboardInterrupt:
+        print("error: interrupted; the PDFs of this build were not all written", file=sys.stderr)
+        _remove_stale(out, None)
+        return 130
+
+
+def _build(args, paths: list[Path], out: Path) -> int:
     typ_dir, exec_dir = out / "typst", out / "executed"
+    n = len(paths)
+    notebooks = []
+    for i, path in enumerate(paths, start=1):  # every file is checked before any runs
+        try:
+            nb = run_notebooks.load(path)
+            if args.stored:
+                nb = prepare(nb, path.name, stored=True)
+        except run_notebooks.BadNotebook as exc:
+            return _fail(out, f"[{i}/{n}] {path.name}", path.stem, exc)
+        notebooks.append(nb)
     typ_dir.mkdir(parents=True, exist_ok=True)
     shutil.copyfile(HANDOUTS / "style.typ", typ_dir / "style.typ")
     version, date, stamp = version_and_date()
     start = time.perf_counter()
-    n = len(paths)
 
-    def execute(path: Path):
+    def execute(path: Path, nb):
         t0 = time.perf_counter()
         if args.stored:
-            return path, path, 0.0
-        nb = run_notebooks.execute(path)
-        target = exec_dir / path.name
-        run_notebooks.write_atomically(nb, target)
-        return path, target, time.perf_counter() - t0
+            return nb, 0.0
+        nb = run_notebooks.execute(path, args.timeout, nb=nb)
+        run_notebooks.write_atomically(nb, exec_dir / path.name)
+        return prepare(nb, path.name, stored=False), time.perf_counter() - t0
 
     bodies = []
     with ThreadPoolExecutor(max_workers=args.jobs) as pool:
-        futures = [pool.submit(execute, p) for p in paths]
+        futures = [pool.submit(execute, p, nb) for p, nb in zip(paths, notebooks)]
         for i, (path, future) in enumerate(zip(paths, futures), start=1):
             try:
-                _, executed, seconds = future.result()
-                body = to_typst(executed, typ_dir)
+                printable, seconds = future.result()
+                source = typ_dir / path.name  # the printable copy pandoc reads
+                run_notebooks.write_atomically(printable, source)
+                body = to_typst(source, typ_dir, folder=path.parent)
                 single = typ_dir / f"{path.stem}.main.typ"
                 single.write_text(wrapper([body], version, date, combined=False), encoding="utf-8")
                 t0 = time.perf_counter()
                 pdf, pages = compile_pdf(single, stamp)
                 write_bytes_atomically(out / f"{path.stem}.pdf", pdf)
-            except (run_notebooks.NotebookError, BuildError) as exc:
+            except (run_notebooks.NotebookError, run_notebooks.BadNotebook, BuildError) as exc:
                 for f in futures:
                     f.cancel()
-                print(f"[{i}/{n}] {path.name}: FAILED", flush=True)
-                print(f"error: {exc}", file=sys.stderr)
-                _remove_stale(out, [f"{path.stem}.pdf", COMBINED])
-                return 1
+                return _fail(out, f"[{i}/{n}] {path.name}", path.stem, exc)
             bodies.append(body)
             ran = "stored outputs" if args.stored else f"executed {seconds:.1f} s"
             print(
@@ -256,9 +499,7 @@ def main(argv=None) -> int:
         try:
             pdf, pages = compile_pdf(combined, stamp)
         except BuildError as exc:
-            print(f"error: {exc}", file=sys.stderr)
-            _remove_stale(out, [COMBINED])
-            return 1
+            return _fail(out, "combined handout", None, exc)
         write_bytes_atomically(out / COMBINED, pdf)
         print(f"combined handout: {pages} pages -> {_show(out / COMBINED)}")
     print(f"{n} handout{'s' if n != 1 else ''} in {time.perf_counter() - start:.1f} s")

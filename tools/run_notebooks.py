@@ -2,21 +2,32 @@
 
     python tools/run_notebooks.py                      # every notebook, in place
     python tools/run_notebooks.py --out build/executed # fresh copies, sources untouched
-    python tools/run_notebooks.py notebooks/02_stability.ipynb
+    python tools/run_notebooks.py notebooks/02_stability.ipynb --timeout 60
 
 Each notebook runs in a fresh kernel of this Python, with the notebook's
 folder as working directory.  Outputs are made reproducible: execution
-counts run 1, 2, ... and no timing metadata is stored.  A notebook that
-raises stops the run with exit status 1 and a message naming the notebook
-and the cell; nothing is written for it, so a stale or half-executed copy
-never replaces a good one (files are written atomically).
+counts run 1, 2, ... and no timing metadata is stored.
+
+Every failure is one line on stderr naming the notebook (and the cell), with
+no Python traceback, and nothing is written for that notebook, so a stale or
+half-executed copy never replaces a good one (files are written atomically;
+with ``--out``, an older copy of a failed notebook there is removed):
+
+* exit status 2 -- bad input: a missing file, a file that is not valid JSON
+  or not a valid Jupyter notebook, a bad option;
+* exit status 1 -- a notebook failed when executed: a cell raised (unless it
+  is tagged ``raises-exception``), a cell ran longer than ``--timeout``
+  seconds (default 300), or the kernel died.
 """
 
 from __future__ import annotations
 
 import argparse
+import json
+import re
 import sys
 import time
+import warnings
 from pathlib import Path
 
 import nbformat
@@ -28,15 +39,93 @@ from derivations._atomic import write_bytes_atomically
 ROOT = Path(__file__).resolve().parent.parent
 NOTEBOOKS = ROOT / "notebooks"
 TIMEOUT = 300
+MAX_NOTEBOOK_BYTES = 200 * 1024 * 1024  # a notebook file larger than this is refused
+
+
+# terminal control sequences: CSI (colours, cursor), OSC (titles, links), two-byte escapes
+ANSI = re.compile(
+    r"\x1b(?:\[[0-?]*[ -/]*[@-~]|\][^\x07\x1b]*(?:\x07|\x1b\\)|[()*+][ -~]|[@-Z\\-_])"
+)
+
+
+def strip_ansi(text: str) -> str:
+    """Remove terminal colour and cursor codes (``ESC [ ... m`` and friends)."""
+    return ANSI.sub("", text)
 
 
 class NotebookError(RuntimeError):
     """A notebook failed to execute; the message names the notebook and cell."""
 
 
+class BadNotebook(ValueError):
+    """A file is not a usable notebook; the message names the file and says why."""
+
+
 def notebook_paths() -> list[Path]:
     """The suite in reading order (file names start with their number)."""
     return sorted(NOTEBOOKS.glob("[0-9][0-9]_*.ipynb"))
+
+
+def one_line(text: str, limit: int = 400) -> str:
+    """Collapse ``text`` to one line of at most ``limit`` characters (for messages)."""
+    text = " ".join(str(text).split())
+    return text if len(text) <= limit else text[: limit - 1] + "…"
+
+
+def cell_label(nb, index: int) -> str:
+    """``cell 3 ('first line')`` for the 1-based cell ``index``."""
+    cell = nb.cells[index - 1]
+    source = cell.get("source", "")
+    lines = source.strip().splitlines() if isinstance(source, str) else []
+    return f"cell {index} ({(lines[0] if lines else '')[:60]!r})"
+
+
+def load(path: Path) -> nbformat.NotebookNode:
+    """Read and validate one notebook (version 4); raise BadNotebook naming the file."""
+    name = path.name
+    try:
+        size = path.stat().st_size
+        if size > MAX_NOTEBOOK_BYTES:
+            raise BadNotebook(
+                f"{name}: the file is {size / 2**20:.0f} MB, more than the "
+                f"{MAX_NOTEBOOK_BYTES // 2**20} MB a notebook may have"
+            )
+        raw = path.read_bytes()
+    except OSError as exc:
+        raise BadNotebook(f"{name}: cannot read the file: {exc.strerror or exc}") from None
+    try:
+        text = raw.decode("utf-8")
+    except UnicodeDecodeError as exc:
+        raise BadNotebook(f"{name}: not a notebook: not UTF-8 text (byte {exc.start})") from None
+    try:
+        data = json.loads(text)
+    except json.JSONDecodeError as exc:
+        raise BadNotebook(
+            f"{name}: not a notebook: invalid JSON at line {exc.lineno}, column {exc.colno}: "
+            f"{exc.msg}"
+        ) from None
+    except RecursionError:
+        raise BadNotebook(f"{name}: not a notebook: JSON nested too deeply") from None
+    if not isinstance(data, dict) or "nbformat" not in data:
+        raise BadNotebook(
+            f"{name}: not a Jupyter notebook: valid JSON, but no 'nbformat' version field"
+        )
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        try:
+            nb = nbformat.reads(text, as_version=4)  # converts older versions
+            nbformat.validate(nb)
+        except nbformat.ValidationError as exc:
+            where = "/".join(str(p) for p in getattr(exc, "absolute_path", []) or [])
+            raise BadNotebook(
+                f"{name}: not a valid Jupyter notebook: {one_line(exc.message, 200)}"
+                + (f" (at {where})" if where else "")
+            ) from None
+        except Exception as exc:  # noqa: BLE001  (nbformat raises many kinds on odd input)
+            raise BadNotebook(
+                f"{name}: not a valid Jupyter notebook: {one_line(exc, 200) or type(exc).__name__}"
+            ) from None
+    return nb
 
 
 def _failed_cell(nb, exc) -> str:
@@ -45,26 +134,48 @@ def _failed_cell(nb, exc) -> str:
             continue
         for out in cell.get("outputs", []):
             if out.get("output_type") == "error":
-                first = cell.source.strip().splitlines()[0] if cell.source.strip() else ""
-                return f"cell {index} ({first[:60]!r}): {out.get('ename')}: {out.get('evalue')}"
-    return str(exc).strip().splitlines()[-1] if str(exc).strip() else type(exc).__name__
+                return (
+                    f"{cell_label(nb, index)}: {out.get('ename')}: "
+                    f"{one_line(strip_ansi(str(out.get('evalue'))), 300)}"
+                )
+    return one_line(str(exc).strip().splitlines()[-1]) if str(exc).strip() else type(exc).__name__
 
 
-def execute(path: Path) -> nbformat.NotebookNode:
-    """Run one notebook in a fresh kernel; return it with outputs, or raise NotebookError."""
-    nb = nbformat.read(path, as_version=4)
+def execute(path: Path, timeout: int = TIMEOUT, nb=None) -> nbformat.NotebookNode:
+    """Run one notebook in a fresh kernel; return it with outputs.
+
+    Raises BadNotebook if the file is not a valid notebook, NotebookError if
+    a cell raises, runs longer than ``timeout`` seconds, or kills the kernel.
+    """
+    nb = load(path) if nb is None else nb
+    running = {"index": 0}
+
+    def on_cell_start(cell, cell_index):
+        running["index"] = cell_index + 1
+
     client = NotebookClient(
         nb,
-        timeout=TIMEOUT,
+        timeout=timeout,
         kernel_name="python3",
         record_timing=False,
         extra_arguments=["--IPKernelApp.log_level=CRITICAL"],
         resources={"metadata": {"path": str(path.parent)}},
+        on_cell_start=on_cell_start,
     )
     try:
         client.execute()
-    except (CellExecutionError, CellTimeoutError, DeadKernelError) as exc:
+    except CellTimeoutError:
+        raise NotebookError(
+            f"{path.name}: timed out after {timeout} s in "
+            f"{cell_label(nb, running['index'])} (set the limit with --timeout)"
+        ) from None
+    except DeadKernelError:
+        where = cell_label(nb, running["index"]) if running["index"] else "start-up"
+        raise NotebookError(f"{path.name}: the kernel died in {where}") from None
+    except CellExecutionError as exc:
         raise NotebookError(f"{path.name}: {_failed_cell(nb, exc)}") from None
+    except RuntimeError as exc:  # e.g. the kernel could not start
+        raise NotebookError(f"{path.name}: could not execute: {one_line(exc)}") from None
     for cell in nb.cells:
         cell.metadata.pop("execution", None)
     nb.metadata.pop("widgets", None)
@@ -75,6 +186,18 @@ def write_atomically(nb, target: Path) -> None:
     write_bytes_atomically(target, nbformat.writes(nb).encode("utf-8"))
 
 
+def positive_int(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(
+            f"must be a whole number of seconds, got {text!r}"
+        ) from None
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"must be at least 1, got {value}")
+    return value
+
+
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(
         prog="python tools/run_notebooks.py", description=__doc__.split("\n\n")[0]
@@ -83,26 +206,54 @@ def main(argv=None) -> int:
         "notebooks", nargs="*", type=Path, help="default: every notebook in notebooks/"
     )
     parser.add_argument("--out", type=Path, help="write executed copies here instead of in place")
+    parser.add_argument(
+        "--timeout",
+        type=positive_int,
+        default=TIMEOUT,
+        help=f"seconds a cell may run (default {TIMEOUT})",
+    )
     args = parser.parse_args(argv)
+    if args.out is not None and args.out.exists() and not args.out.is_dir():
+        parser.error(f"--out {args.out} exists and is not a folder")
     paths = [p.resolve() for p in args.notebooks] or notebook_paths()
     missing = [str(p) for p in paths if not p.is_file()]
     if missing:
         print(f"error: no such notebook: {', '.join(missing)}", file=sys.stderr)
         return 2
+    notebooks = []
+    for path in paths:  # every file is checked before any runs
+        try:
+            notebooks.append(load(path))
+        except BadNotebook as exc:
+            print(f"error: {exc}", file=sys.stderr)
+            _remove_copy(args.out, path.name)
+            return 2
     total = time.perf_counter()
-    for path in paths:
+    for path, nb in zip(paths, notebooks):
         start = time.perf_counter()
         print(f"executing {path.name} ...", end=" ", flush=True)
         try:
-            nb = execute(path)
+            nb = execute(path, args.timeout, nb=nb)
         except NotebookError as exc:
             print("FAILED", flush=True)
             print(f"error: {exc}", file=sys.stderr)
+            _remove_copy(args.out, path.name)
             return 1
+        except KeyboardInterrupt:
+            print("interrupted", flush=True)
+            print(f"error: {path.name}: interrupted; nothing written for it", file=sys.stderr)
+            return 130
         write_atomically(nb, (args.out / path.name) if args.out else path)
         print(f"{time.perf_counter() - start:.1f} s", flush=True)
     print(f"{len(paths)} notebooks in {time.perf_counter() - total:.1f} s")
     return 0
+
+
+def _remove_copy(out: Path | None, name: str) -> None:
+    """With --out, remove an older executed copy of a failed notebook (never a source)."""
+    if out is not None and (out / name).is_file():
+        (out / name).unlink()
+        print(f"removed stale {out / name}", file=sys.stderr)
 
 
 if __name__ == "__main__":
