@@ -5,6 +5,8 @@
 * :mod:`~derivations.lab.servo_model` -- the hardware loop (scaling,
   saturation, quantisation) and its recursion;
 * :mod:`~derivations.lab.identification` -- that model identified from runs;
+* :mod:`~derivations.lab.quality` -- the checks that each identified number
+  is one the runs vouch for (units, fit residuals, the bundled runs' model);
 * :mod:`~derivations.lab.limit_cycle` -- the saturated oscillation above the
   stability bound;
 * :mod:`~derivations.lab.table8` -- the report's Table 8 against its data;

@@ -35,11 +35,14 @@ Examples
 from __future__ import annotations
 
 import math
+import warnings
 from dataclasses import dataclass, field, replace
 
 import numpy as np
 
 from ..metrics import step_metrics
+from .quality import check_failures, check_identification, check_units
+from .runs import Run
 from .servo_model import ServoModel, simulate_run
 
 __all__ = [
@@ -55,10 +58,30 @@ __all__ = [
     "motor_rate_output_error",
     "settled_runs",
     "rms_error",
+    "IdentificationError",
+    "QualityWarning",
 ]
 
 #: Largest delay tried when identifying the computation delay.
 MAX_DELAY = 3
+#: Search range of the output-error fit of K_m [deg/(s V)].
+MOTOR_RATE_BOUNDS = (1.0, 1000.0)
+#: Runs longer than this many rows are fitted on their first rows (see :func:`fit_window`).
+FIT_ROWS = 5000
+#: Fewest rows of a long run's fit window.
+FIT_MIN_ROWS = 1000
+#: Most controller samples of one run's fit window.
+FIT_STEPS = 1_000_000
+#: Most candidate encoder steps tried by :func:`angle_quantum`.
+MAX_QUANTUM_CANDIDATES = 100_000
+
+
+class IdentificationError(ValueError):
+    """The runs cannot vouch for a number (e.g. an estimate at the edge of its search range)."""
+
+
+class QualityWarning(UserWarning):
+    """An identified number failed a quality check; the message names the likely cause."""
 
 
 @dataclass(frozen=True)
@@ -73,18 +96,25 @@ class Estimate:
     def __str__(self) -> str:
         if not math.isfinite(self.stderr) or self.stderr == 0:
             return f"{self.value:.6g}"
-        digits = max(0, -math.floor(math.log10(self.stderr)) + 1)
+        digits = min(max(0, -math.floor(math.log10(self.stderr)) + 1), 12)
         return f"{self.value:.{digits}f} ± {self.stderr:.{digits}f}"
 
 
 @dataclass(frozen=True, eq=False)
 class Identification:
-    """The identified model, each parameter's estimate and the fit residuals."""
+    """The identified model, each parameter's estimate and the fit residuals.
+
+    ``warnings`` are the failed quality checks; ``windows`` maps a long run's
+    name to the number of its first rows that were identified on
+    (:func:`fit_window`).
+    """
 
     model: ServoModel
     estimates: dict = field(repr=False)
     delay_rms: dict = field(repr=False)
     rms: dict = field(repr=False)
+    warnings: tuple = field(default=(), repr=False)
+    windows: dict = field(default_factory=dict, repr=False)
 
     @property
     def delay(self) -> int:
@@ -107,8 +137,11 @@ def _need(runs, what):
 def _regression(x: np.ndarray, y: np.ndarray) -> tuple[float, float, float]:
     """Slope through the origin, its standard error, and the residual RMS."""
     sxx = float(x @ x)
-    if sxx == 0:
-        raise ValueError("no informative samples for the regression (all regressors are zero)")
+    if sxx == 0 or len(x) == 0:
+        raise ValueError(
+            "no informative samples for the regression (every regressor is zero, or no "
+            "sample is left)"
+        )
     slope = float(x @ y) / sxx
     resid = y - slope * x
     dof = max(len(x) - 1, 1)
@@ -131,6 +164,8 @@ def _demand_pairs(runs, delay, keep):
 
 def _below_80_percent(runs):
     top = max(float(np.max(np.abs(r.voltage))) for r in runs)
+    if top == 0:
+        raise ValueError("the logged voltage is 0 throughout: the controller never acted")
     return lambda run, u: np.abs(u) < 0.8 * top
 
 
@@ -197,6 +232,12 @@ def voltage_resolution(runs) -> float:
     """The smallest nonzero difference between logged voltages [V]."""
     values = np.unique(np.round(np.concatenate([r.voltage for r in runs]), 9))
     steps = np.diff(values)
+    if not np.any(steps > 0):
+        raise ValueError(
+            f"cannot identify the voltage resolution: the logged voltage of "
+            f"{', '.join(r.name for r in runs)} is {values[0]:g} V throughout (all-zero data? "
+            "the controller never acted)"
+        )
     return float(np.round(steps[steps > 0].min(), 9))
 
 
@@ -223,8 +264,14 @@ def angle_quantum(runs, decimals: int = 2) -> Estimate:
     smallest_step = float(np.diff(np.concatenate([[0.0], angles])).min())
     top = float(angles.max())
     lo_q, hi_q = max(smallest_step - 2 * h, h), smallest_step + 2 * h
+    candidates = range(max(int(top / hi_q), 1), int(top / lo_q) + 2)
+    if len(candidates) > MAX_QUANTUM_CANDIDATES:
+        raise ValueError(
+            f"cannot identify the angle quantum: the angles span {top:g} deg in steps as "
+            f"small as {smallest_step:g} deg ({len(candidates)} candidate steps)"
+        )
     feasible = []
-    for n in range(max(int(top / hi_q), 1), int(top / lo_q) + 2):
+    for n in candidates:
         interval = _common_step_interval(angles, h, (top - h) / n, (top + h) / n)
         if interval is not None:
             feasible.append(interval)
@@ -286,21 +333,63 @@ def rms_error(model: ServoModel, run) -> float:
     return float(np.sqrt(np.mean((sim.angle - run.angle) ** 2)))
 
 
+def fit_window(run, rows: int = FIT_ROWS, steps: int = FIT_STEPS):
+    """The run itself, or for a long run its first rows: the step and its settling.
+
+    A run of more than ``rows`` logged rows is identified on its first
+    ``max(FIT_MIN_ROWS, 4 s)`` rows, where ``s`` is the row at which it
+    settles within 5 % (the bundled runs span about four times their
+    settling), or on its first ``rows`` rows if it does not settle; and on
+    at most ``steps`` controller samples.  After the settling the angle
+    rests: a long tail adds nothing to the step but its weight, which would
+    bias the regressions towards the plateau (where the voltage rounds to
+    0) and cost one simulated sample per row in every K_m trial.  A short
+    run is returned unchanged.
+    """
+    n = len(run.time)
+    if n <= rows:
+        return run
+    m = step_metrics(run.time, run.angle, run.reference, 0.05)
+    keep = rows
+    if m.settled:
+        settle = int(np.searchsorted(run.time, m.settling_time))
+        keep = max(FIT_MIN_ROWS, 4 * settle + 1)
+    keep = min(keep, n, max(steps // run.samples_per_log, 2))
+    if keep >= n:
+        return run
+    return replace(
+        run,
+        time=run.time[:keep],
+        voltage=run.voltage[:keep],
+        angle=run.angle[:keep],
+        target=run.target[:keep],
+    )
+
+
 def motor_rate_output_error(
-    runs, model: ServoModel, bounds=(1.0, 1000.0), start: float | None = None
+    runs, model: ServoModel, bounds=MOTOR_RATE_BOUNDS, start: float | None = None
 ) -> Estimate:
     """K_m minimising the summed squared angle error of the simulated runs.
 
     The standard error follows from the residual variance and the
     sensitivity of the simulated angles to K_m (Gauss-Newton covariance).
+    Long runs are fitted on their :func:`fit_window`.
+
+    Raises
+    ------
+    IdentificationError
+        When the best K_m lies at an edge of ``bounds``: no K_m in the range
+        explains the angles, and the value would be the range, not the motor.
     """
     if not runs:
         raise ValueError("cannot fit K_m: no settled run to fit")
     from scipy.optimize import minimize_scalar  # noqa: PLC0415  (scipy only when fitting)
 
+    windows = [fit_window(r) for r in runs]
+
     def residuals(km):
         m = replace(model, motor_rate=km)
-        return np.concatenate([simulate_run(m, r).angle - r.angle for r in runs])
+        return np.concatenate([simulate_run(m, r).angle - r.angle for r in windows])
 
     def cost(km):
         res = residuals(km)
@@ -315,6 +404,13 @@ def motor_rate_output_error(
     km = float(
         minimize_scalar(cost, bounds=(lo, hi), method="bounded", options={"xatol": 1e-6 * hi}).x
     )
+    if start is None and (km < bounds[0] * 1.01 or km > bounds[1] / 1.01):
+        names = ", ".join(r.name for r in runs)
+        raise IdentificationError(
+            f"K_m = {km:.4g} deg/(s V) is at the edge of the search range "
+            f"{bounds[0]:g}..{bounds[1]:g}: no motor constant explains the angles of {names} "
+            "(check the units of the voltage and the angle)"
+        )
     res = residuals(km)
     lin = replace(model, motor_rate=km).linear()
     dk = 1e-4 * km
@@ -325,11 +421,12 @@ def motor_rate_output_error(
                 - simulate_run(replace(lin, motor_rate=km - dk), r).angle
             )
             / (2 * dk)
-            for r in runs
+            for r in windows
         ]
     )
     s2 = float(res @ res) / max(len(res) - 1, 1)
-    se = math.sqrt(s2 / float(jac @ jac))
+    sensitivity = float(jac @ jac)
+    se = math.sqrt(s2 / sensitivity) if sensitivity > 0 else math.inf
     return Estimate(km, se, "output-error least squares over the settled runs", len(res))
 
 
@@ -352,7 +449,45 @@ def _with_run_scatter(pooled: Estimate, per_run: list) -> Estimate:
     )
 
 
-def identify(runs, prior: Identification | None = None) -> Identification:
+def _check_runs(runs) -> list:
+    if isinstance(runs, (str, bytes)) or not hasattr(runs, "__iter__"):
+        raise TypeError(f"identify() needs a list of runs, got {type(runs).__name__}: {runs!r}")
+    runs = list(runs)
+    if not runs:
+        raise ValueError("identify() needs at least one run")
+    names: dict = {}
+    for i, run in enumerate(runs):
+        if not isinstance(run, Run):
+            raise TypeError(
+                f"identify() needs Run objects (from load_run or bundled_runs), got "
+                f"{type(run).__name__} {run!r} at position {i}"
+            )
+        if len(run.time) < 2:
+            raise ValueError(f"run {run.name!r} has fewer than two samples")
+        for j, other in enumerate(runs[:i]):
+            if other is run or (
+                run.path is not None and other.path is not None and _same_file(run.path, other.path)
+            ):
+                raise ValueError(
+                    f"run {run.name!r} is given twice (positions {j} and {i}); each run counts once"
+                )
+        if run.name in names:
+            raise ValueError(
+                f"two runs are named {run.name!r} (positions {names[run.name]} and {i}); "
+                "give them distinct names (dataclasses.replace(run, name=...))"
+            )
+        names[run.name] = i
+    return runs
+
+
+def _same_file(a, b) -> bool:
+    try:
+        return a.samefile(b)
+    except OSError:
+        return a.resolve() == b.resolve()
+
+
+def identify(runs, prior: Identification | None = None, *, progress=None) -> Identification:
     """Identify the hardware loop from runs; see :mod:`derivations.lab.identification`.
 
     Parameters
@@ -361,18 +496,68 @@ def identify(runs, prior: Identification | None = None) -> Identification:
     prior : Identification, optional
         Used for any parameter these runs cannot determine (e.g. a single
         run logged every 0.1 s at T = 0.02 s shows no delay); such estimates
-        are marked "prior".
+        are marked "prior".  Each estimate is also checked against it
+        (:mod:`derivations.lab.quality`).
+    progress : callable, optional
+        Called with a short text as each stage starts (the command line
+        prints it for long runs).
 
     Returns
     -------
     Identification
         ``model`` (a :class:`ServoModel`), ``estimates`` (name ->
-        :class:`Estimate`), ``delay_rms`` (d -> RMS [V]) and ``rms``
-        (run name -> RMS angle error [deg] of the identified model).
+        :class:`Estimate`), ``delay_rms`` (d -> RMS [V]), ``rms``
+        (run name -> RMS angle error [deg] of the identified model) and
+        ``warnings`` (the failed quality checks, each also issued as a
+        :class:`QualityWarning`).
+
+    Raises
+    ------
+    IdentificationError
+        When no number can be vouched for (e.g. K_m at the edge of its search
+        range; the message names the likely cause).
+    TypeError, ValueError
+        For what is not a list of distinct runs.
     """
-    runs = list(runs)
-    if not runs:
-        raise ValueError("identify() needs at least one run")
+    runs = _check_runs(runs)
+    if prior is not None and not isinstance(prior, Identification):
+        raise TypeError(f"prior must be an Identification, got {type(prior).__name__}")
+    say = progress or (lambda text: None)
+    unit_doubts = [w for run in runs for w in check_units(run)]
+    windows = [fit_window(r) for r in runs]
+    cut = {w.name: len(w.time) for w, r in zip(windows, runs) if w is not r}
+    if cut:
+        say(
+            "long runs: identified on their first rows ("
+            + ", ".join(f"{name}: {k}" for name, k in cut.items())
+            + ")"
+        )
+    try:
+        ident = _identify(windows, prior, say)
+    except IdentificationError as exc:
+        if unit_doubts:
+            raise IdentificationError(f"{'; '.join(unit_doubts)} -- and so: {exc}") from None
+        raise
+    say("quality checks")
+    fatal = check_failures(ident, runs)
+    if fatal:
+        raise IdentificationError(
+            "; ".join(unit_doubts + [f"so {t}" if unit_doubts else t for t in fatal])
+        )
+    if cut:
+        say("RMS error of the whole runs")
+        ident = replace(ident, rms={run.name: rms_error(ident.model, run) for run in runs})
+    failed = check_identification(ident, runs, prior)
+    if unit_doubts and failed:
+        # the fit confirms the doubt about the units: no number can be vouched for
+        raise IdentificationError(f"{'; '.join(unit_doubts)} -- and so: {'; '.join(failed)}")
+    found = unit_doubts + failed
+    for text in found:
+        warnings.warn(text, QualityWarning, stacklevel=2)
+    return replace(ident, warnings=tuple(found), windows=cut)
+
+
+def _identify(runs, prior, say) -> Identification:
     est: dict = {}
 
     def from_prior(name, why):
@@ -381,22 +566,39 @@ def identify(runs, prior: Identification | None = None) -> Identification:
         p = prior.estimates[name]
         return Estimate(p.value, p.stderr, f"prior ({why})", p.samples)
 
+    say(f"delay and controller scaling ({sum(len(r.time) for r in runs)} rows)")
+    resolution = voltage_resolution(runs)
     try:
         delay_rms = delay_residuals(runs)
         delay = min(delay_rms, key=delay_rms.get)
+        method = "smallest residual of u(k) on g·e(k-d)"
+        runner_up = min((d for d in delay_rms if d != delay), key=delay_rms.get)
+        if prior is not None and delay_rms[runner_up] < 3 * delay_rms[delay]:
+            # a smooth response fits several delays alike (u decays geometrically)
+            method = (
+                f"prior (these runs do not tell d apart: RMS {delay_rms[delay]:.3g} V at "
+                f"d = {delay}, {delay_rms[runner_up]:.3g} V at d = {runner_up})"
+            )
+            delay = prior.model.delay
         kc0 = controller_scaling(runs, delay)
-        resolution = voltage_resolution(runs)
         limits = voltage_limits(runs, delay, kc0.value, resolution)
         kc = controller_scaling(runs, delay, limits)
-        est["delay"] = Estimate(delay, 0.0, "smallest residual of u(k) on g·e(k-d)", kc.samples)
+        est["delay"] = Estimate(delay, 0.0, method, kc.samples)
         est["volts_per_degree"] = kc
+    except IdentificationError:
+        raise
     except ValueError as exc:
         delay_rms = prior.delay_rms if prior is not None else {}
         est["delay"] = from_prior("delay", exc)
         est["volts_per_degree"] = from_prior("volts_per_degree", exc)
         delay = int(est["delay"].value)
-        resolution = voltage_resolution(runs)
         limits = (-math.inf, math.inf)
+    if not (math.isfinite(est["volts_per_degree"].value) and est["volts_per_degree"].value > 0):
+        raise IdentificationError(
+            f"the controller scaling K_c comes out as {est['volts_per_degree'].value:.3g} V/deg: "
+            "the logged voltage does not follow g·(reference - angle) with a positive factor "
+            "(check the sign and units of the gain, the voltage and the angle)"
+        )
     measured = "applied voltage where the demand was clipped"
     methods = [measured if math.isfinite(v) else "not reached in these runs" for v in limits]
     if prior is not None:
@@ -411,9 +613,15 @@ def identify(runs, prior: Identification | None = None) -> Identification:
                 (limits[0], p_hi),
                 "prior (no clipped positive voltage in these runs)",
             )
+    if not limits[0] < 0 < limits[1]:
+        raise IdentificationError(
+            f"the saturation limits come out as {limits[0]:g}..{limits[1]:g} V, which do not "
+            "contain 0 V (check the sign of the logged voltage)"
+        )
     est["u_min"] = Estimate(limits[0], 0.0, methods[0])
     est["u_max"] = Estimate(limits[1], 0.0, methods[1])
     est["voltage_step"] = Estimate(resolution, 0.0, "smallest logged voltage step")
+    say("angle quantum")
     try:
         est["angle_step"] = angle_quantum(runs)
     except ValueError as exc:
@@ -424,9 +632,10 @@ def identify(runs, prior: Identification | None = None) -> Identification:
             est[f"motor_rate_one_step[{name}]"] = e
     except ValueError:
         pass
+    one_step = est.get("motor_rate_one_step", Estimate(60.0, 0, "")).value
     base = ServoModel(
         volts_per_degree=est["volts_per_degree"].value,
-        motor_rate=est.get("motor_rate_one_step", Estimate(60.0, 0, "")).value,
+        motor_rate=one_step if math.isfinite(one_step) and one_step > 0 else 60.0,
         delay=delay,
         voltage_limits=limits,
         voltage_step=resolution,
@@ -434,13 +643,23 @@ def identify(runs, prior: Identification | None = None) -> Identification:
     )
     fit_runs = settled_runs(runs)
     try:
+        say(f"motor constant K_m: output-error fit over {len(fit_runs)} settled run(s)")
         pooled = motor_rate_output_error(fit_runs, base)
-        per_run = [motor_rate_output_error([r], base, start=pooled.value) for r in fit_runs]
+        if len(fit_runs) == 1:
+            per_run = [pooled]
+        else:
+            per_run = []
+            for r in fit_runs:
+                say(f"K_m of {r.name}")
+                per_run.append(motor_rate_output_error([r], base, start=pooled.value))
         for run, e in zip(fit_runs, per_run):
             est[f"motor_rate[{run.name}]"] = e
         est["motor_rate"] = _with_run_scatter(pooled, [e.value for e in per_run])
+    except IdentificationError:
+        raise
     except ValueError as exc:
         est["motor_rate"] = from_prior("motor_rate", exc)
     model = replace(base, motor_rate=est["motor_rate"].value)
+    say("RMS error of each run")
     rms = {run.name: rms_error(model, run) for run in runs}
     return Identification(model=model, estimates=est, delay_rms=delay_rms, rms=rms)

@@ -12,19 +12,26 @@ says what was measured::
                                          "units": {"time": "s", "voltage": "V",
                                                    "angle": "deg", "target": "deg"}}
 
-CSV columns: ``time``, ``voltage`` (input voltage 入力電圧), ``angle`` (output
-angle 出力角度) and optionally ``target`` (目標角度, else the reference).
+CSV columns: ``time`` (時間), ``voltage`` (input voltage 入力電圧), ``angle``
+(output angle 出力角度) and optionally ``target`` (目標角度, which must equal
+the reference).  A header cell may carry its unit in brackets, e.g.
+``時間[ms],入力電圧[V],出力角度[deg]`` (see :mod:`derivations.lab._header`).
 Blank lines, ``#`` comments and a repeated header line are skipped (the seed's
-tables repeat their header).  Metadata keys: ``gain`` (g), ``period`` (the
-sampling period T [s]), ``reference`` (the step [deg]), optionally
-``log_interval`` (time between logged rows [s], a whole multiple of T;
-default T) and ``units`` of the columns (time: s or ms; voltage: V or mV;
-angle, target: deg or rad; default s, V, deg).  Values
-are converted to s, V and deg.  Optional: ``description``, ``table`` (the
-source table number), ``source``.
+tables repeat their header).  The file may be UTF-8 (with or without the BOM
+of Excel's "CSV UTF-8"), Shift_JIS/cp932 (Excel's Japanese "CSV") or UTF-16,
+separated by commas, tabs or semicolons.
+
+Metadata keys: ``gain`` (g > 0), ``period`` (the sampling period T [s]),
+``reference`` (the step [deg], not 0), optionally ``log_interval`` (time
+between logged rows [s], a whole multiple of T, at most
+``MAX_SAMPLES_PER_LOG`` T; default T) and ``units`` of the columns (time: s
+or ms; voltage: V or mV; angle, target: deg or rad; default s, V, deg) --
+in the sidecar or in the header, not both.  Values are converted to s, V
+and deg.  Optional: ``description``, ``table`` (the source table number),
+``source``.
 
 Anything malformed raises :class:`RunFormatError`, whose message starts with
-``file:line:`` of the offending place.
+``file:line:`` of the offending place (or names the metadata field).
 
 Examples
 --------
@@ -38,14 +45,20 @@ Examples
 from __future__ import annotations
 
 import csv
+import difflib
 import json
 import math
+import numbers
 import os
+import unicodedata
 from dataclasses import dataclass, field
 from importlib import resources
 from pathlib import Path
 
 import numpy as np
+
+from ._header import canonical_unit, parse_header_cell
+from ._text import DecodeError, decode
 
 __all__ = [
     "Run",
@@ -56,6 +69,8 @@ __all__ = [
     "reported_table8",
     "report_text",
     "UNITS",
+    "MAX_ROWS",
+    "MAX_SAMPLES_PER_LOG",
 ]
 
 #: Known units of each column and their factor to s, V and deg.
@@ -72,6 +87,29 @@ CLI_FLAGS = {
     "period": "--period",
     "reference": "--reference",
     "log_interval": "--log-interval",
+    "units": "--units",
+}
+#: What each metadata number is, for the messages.
+MEANING = {
+    "gain": "the controller gain g",
+    "period": "the sampling period T [s]",
+    "reference": "the step [deg]",
+    "log_interval": "the time between logged rows [s]",
+}
+#: Largest number of logged rows (10^6 rows take a few seconds; more would not fit in memory).
+MAX_ROWS = 3_000_000
+#: Largest run file read [bytes].
+MAX_FILE_BYTES = 200_000_000
+#: Largest sidecar read [bytes].
+MAX_SIDECAR_BYTES = 1_000_000
+#: Most controller samples between two logged rows (log_interval / period).
+MAX_SAMPLES_PER_LOG = 1000
+#: Plausible ranges of the metadata numbers (outside them a computation would overflow or hang).
+LIMITS = {
+    "gain": (0.0, 1e6),
+    "period": (1e-5, 1e4),
+    "reference": (0.0, 1e6),
+    "log_interval": (1e-5, 1e5),
 }
 
 
@@ -99,6 +137,8 @@ class Run:
     table: int | None = None
     description: str = ""
     path: Path | None = field(default=None, repr=False)
+    units: dict = field(default_factory=dict, repr=False)
+    encoding: str = field(default="utf-8", repr=False)
 
     @property
     def samples_per_log(self) -> int:
@@ -157,7 +197,7 @@ def report_text() -> str:
     )
 
 
-def load_run(path, metadata: dict | None = None) -> Run:
+def load_run(path, metadata: dict | None = None, *, names: dict | None = None) -> Run:
     """Load one run file and its metadata; see :mod:`derivations.lab.runs`.
 
     Parameters
@@ -167,28 +207,53 @@ def load_run(path, metadata: dict | None = None) -> Run:
     metadata : dict, optional
         The metadata; by default read from the JSON file of the same stem.
         Keys given here override the sidecar's.
+    names : dict, optional
+        How to call each key of ``metadata`` in messages (the command line
+        passes ``{"gain": "--gain", ...}``); default ``metadata['gain']``.
 
     Raises
     ------
     RunFormatError
         Missing column or metadata, non-numeric value, time not increasing or
-        off the logging grid, unknown units -- naming file and line.
+        off the logging grid, unknown units, undecodable text -- naming file
+        and line or the metadata field.
+    FileNotFoundError
+        No such file.
+    TypeError
+        ``path`` is not a path, or ``metadata`` not a dict.
     """
+    if isinstance(path, bytes):
+        path = os.fsdecode(path)
+    if not isinstance(path, (str, os.PathLike)):
+        raise TypeError(f"load_run: path must be a file path (str or Path), got {path!r}")
+    if metadata is not None and not isinstance(metadata, dict):
+        raise TypeError(
+            f"load_run: metadata must be a dict such as {{'gain': 1.0, 'period': 0.1, "
+            f"'reference': 60}}, got {type(metadata).__name__}: {metadata!r}"
+        )
     path = Path(path)
     if not path.is_file():
+        if path.is_dir():
+            raise RunFormatError(f"{path}: is a folder, not a run file (give the .csv file)")
         raise FileNotFoundError(f"{path}: no such run file")
-    meta = _read_metadata(path, metadata)
-    rows, header_line = _read_rows(path)
-    units = meta["units"]
-    columns = {}
-    for name in rows:
-        factor = UNITS[name][units[name]] if name in units else 1.0
-        columns[name] = np.array([v for v, _ in rows[name]]) * factor
-    lines = [line for _, line in rows["time"]]
-    _check_time(path, columns["time"], lines, meta)
+    meta = _read_metadata(path, metadata, names or {})
+    table = _read_table(path)
+    units = _merge_units(path, meta, table)
+    columns = {
+        name: values * UNITS[name][units.get(name, _DEFAULT_UNITS[name])]
+        for name, values in table.columns.items()
+    }
+    _check_time(path, columns["time"], table.lines, meta, units)
+    if columns["angle"][0] == meta["reference"]:
+        raise RunFormatError(
+            f"{path}:{table.lines[0]}: the angle starts at the reference "
+            f"{meta['reference']:g} deg: there is no step to analyse (is the reference right?)"
+        )
     target = columns.get("target")
     if target is None:
         target = np.full_like(columns["time"], meta["reference"])
+    else:
+        _check_target(path, target, table.lines, meta, units)
     return Run(
         name=path.stem,
         gain=meta["gain"],
@@ -202,142 +267,397 @@ def load_run(path, metadata: dict | None = None) -> Run:
         table=meta.get("table"),
         description=meta.get("description", ""),
         path=path,
+        units={name: units.get(name, _DEFAULT_UNITS[name]) for name in table.columns},
+        encoding=table.encoding,
     )
 
 
-def _read_metadata(path: Path, given: dict | None) -> dict:
+_DEFAULT_UNITS = {"time": "s", "voltage": "V", "angle": "deg", "target": "deg"}
+
+
+def _read_bytes(path: Path, limit: int, what: str) -> bytes:
+    try:
+        size = path.stat().st_size
+        if size > limit:
+            raise RunFormatError(
+                f"{path}: {size / 1e6:.0f} MB is too large for {what} (at most {limit / 1e6:g} MB)"
+            )
+        return path.read_bytes()
+    except OSError as exc:
+        raise RunFormatError(f"{path}: cannot read: {exc.strerror or exc}") from None
+
+
+def _read_metadata(path: Path, given: dict | None, names: dict) -> dict:
     sidecar = path.with_suffix(".json")
     meta: dict = {}
-    where = str(sidecar)
+    origin: dict = {}
     if sidecar.is_file():
+        text, _ = _decoded(sidecar, _read_bytes(sidecar, MAX_SIDECAR_BYTES, "a sidecar"))
         try:
-            with open(sidecar, encoding="utf-8") as fh:
-                meta = json.load(fh)
+            meta = json.loads(text)
         except json.JSONDecodeError as exc:
             raise RunFormatError(f"{sidecar}:{exc.lineno}: not valid JSON ({exc.msg})") from None
+        except (ValueError, RecursionError) as exc:
+            raise RunFormatError(f"{sidecar}:1: not valid JSON ({exc})") from None
         if not isinstance(meta, dict):
-            raise RunFormatError(f"{sidecar}:1: metadata must be a JSON object")
+            raise RunFormatError(
+                f"{sidecar}:1: metadata must be a JSON object {{...}}, got a {_json_type(meta)}"
+            )
+        origin = {key: f"{sidecar}: metadata {key!r}" for key in meta}
     elif given is None:
         raise RunFormatError(
             f"{path}: missing metadata: expected {sidecar.name} next to it with "
             f"{', '.join(REQUIRED_METADATA)} (or, on the command line, pass "
             f"{', '.join(CLI_FLAGS[k] for k in REQUIRED_METADATA)}; in Python, metadata=...)"
         )
-    if given:
-        meta = {**meta, **given}
-        where = str(sidecar) if sidecar.is_file() else f"{path} (metadata given)"
-    meta.setdefault("units", {"time": "s", "voltage": "V", "angle": "deg", "target": "deg"})
+    for key, value in (given or {}).items():
+        meta[key] = value
+        origin[key] = f"{path}: {names.get(key, f'metadata[{key!r}]')}"
+    where = str(sidecar) if sidecar.is_file() else f"{path} (metadata given)"
     missing = [k for k in REQUIRED_METADATA if k not in meta]
     if missing:
         flags = ", ".join(CLI_FLAGS[k] for k in missing)
+        typos = [
+            f"{k!r} for {m!r}"
+            for m in missing
+            for k in difflib.get_close_matches(m, [str(k) for k in meta], n=1, cutoff=0.6)
+        ]
+        hint = f"; a typo? the metadata has {', '.join(typos)}" if typos else ""
         raise RunFormatError(
             f"{where}: missing metadata: {', '.join(missing)} "
-            f"(give them in {sidecar.name} or as {flags})"
+            f"(give them in {sidecar.name} or as {flags}){hint}"
         )
-    meta.setdefault("log_interval", meta["period"])
+    explicit_log = "log_interval" in meta
+    if not explicit_log:
+        meta["log_interval"] = meta["period"]
+        origin["log_interval"] = origin["period"]
     for key in ("gain", "period", "reference", "log_interval"):
-        value = meta[key]
-        if (
-            isinstance(value, bool)
-            or not isinstance(value, (int, float))
-            or not math.isfinite(value)
-        ):
-            raise RunFormatError(
-                f"{where}: metadata {key!r} must be a finite number, got {value!r}"
-            )
-        meta[key] = float(value)
-    for key in ("period", "log_interval"):
-        if meta[key] <= 0:
-            raise RunFormatError(f"{where}: metadata {key!r} must be positive, got {meta[key]:g}")
+        meta[key] = _metadata_number(origin[key], key, meta[key])
+    meta["log_interval_given"] = explicit_log
     ratio = meta["log_interval"] / meta["period"]
     if round(ratio) < 1 or abs(ratio - round(ratio)) > 1e-6:
         raise RunFormatError(
             f"{where}: log_interval {meta['log_interval']:g} s is not a whole multiple "
             f"of the period {meta['period']:g} s"
+            + ("" if explicit_log else " (log_interval defaults to the period)")
         )
-    units = meta["units"]
-    if not isinstance(units, dict):
-        raise RunFormatError(f"{where}: metadata 'units' must map column names to units")
-    for column, unit in units.items():
-        if column not in UNITS:
-            raise RunFormatError(f"{where}: units given for unknown column {column!r}")
-        if unit not in UNITS[column]:
-            known = ", ".join(UNITS[column])
-            raise RunFormatError(f"{where}: unknown unit {unit!r} for {column} (known: {known})")
+    if round(ratio) > MAX_SAMPLES_PER_LOG:
+        raise RunFormatError(
+            f"{where}: log_interval {meta['log_interval']:g} s is {round(ratio)} periods of "
+            f"T = {meta['period']:g} s; at most {MAX_SAMPLES_PER_LOG} controller samples per "
+            'logged row are supported (is the period in seconds? --period and "period" take s)'
+        )
+    meta["units"] = _metadata_units(origin.get("units", where), meta.get("units"))
+    meta["units_from_sidecar"] = bool(meta["units"]) and "units" not in (given or {})
+    table = meta.get("table")
+    if table is not None and (isinstance(table, bool) or not isinstance(table, int)):
+        raise RunFormatError(
+            f"{origin.get('table', where)} must be a table number (an integer) or null, "
+            f"got {table!r}"
+        )
+    description = meta.get("description", "")
+    if not isinstance(description, str):
+        raise RunFormatError(
+            f"{origin.get('description', where)} must be a string, got {_json_type(description)}"
+        )
     return meta
 
 
-def _parse_number(path: Path, line: int, column: str, text: str) -> float:
+def _json_type(value) -> str:
+    names = {dict: "object", list: "list", str: "string", bool: "boolean", type(None): "null"}
+    return names.get(type(value), type(value).__name__)
+
+
+def _metadata_number(where: str, key: str, value) -> float:
+    """A finite metadata number within :data:`LIMITS`; the message names the field."""
+    what = MEANING[key]
+    if isinstance(value, str):
+        hint = ""
+        try:
+            float(value)
+            hint = f" (write the number without quotes: {value.strip()})"
+        except ValueError:
+            pass
+        raise RunFormatError(
+            f"{where} must be a finite number ({what}), got the string {value!r}{hint}"
+        )
+    if isinstance(value, bool) or not isinstance(value, numbers.Real):
+        raise RunFormatError(f"{where} must be a finite number ({what}), got {_json_type(value)}")
     try:
-        value = float(text)
+        number = float(value)
+    except (OverflowError, ValueError):
+        number = math.inf
+    if not math.isfinite(number):
+        shown = value if isinstance(value, float) else f"a {len(str(abs(value)))}-digit number"
+        raise RunFormatError(f"{where} must be a finite number ({what}), got {shown}")
+    if key != "reference" and number <= 0:
+        extra = (
+            " (g = 0 gives no control; a negative g is positive feedback)" if key == "gain" else ""
+        )
+        raise RunFormatError(f"{where} must be positive ({what}), got {number:g}{extra}")
+    if key == "reference" and number == 0:
+        raise RunFormatError(f"{where} must not be 0 ({what}): a step of 0 deg shows nothing")
+    lo, hi = LIMITS[key]
+    if not lo <= abs(number) <= hi:
+        raise RunFormatError(
+            f"{where} = {number:g} is outside the plausible range {lo:g}..{hi:g} ({what})"
+        )
+    return number
+
+
+def _metadata_units(where: str, units) -> dict:
+    if units is None:
+        return {}
+    if not isinstance(units, dict):
+        raise RunFormatError(
+            f"{where} must map column names to units, e.g. "
+            f'{{"time": "ms"}}, got a {_json_type(units)}: {units!r}'
+        )
+    out = {}
+    for column, unit in units.items():
+        if column not in UNITS:
+            raise RunFormatError(
+                f"{where}: units given for unknown column {column!r} (known: {', '.join(UNITS)})"
+            )
+        canonical = canonical_unit(unit)
+        if canonical not in UNITS[column]:
+            known = ", ".join(UNITS[column])
+            raise RunFormatError(f"{where}: unknown unit {unit!r} for {column} (known: {known})")
+        out[column] = canonical
+    return out
+
+
+def _decoded(path: Path, data: bytes) -> tuple[str, str]:
+    try:
+        text, encoding = decode(data, str(path))
+    except DecodeError as exc:
+        raise RunFormatError(str(exc)) from None
+    nul = text.find("\0")
+    if nul >= 0:
+        line = text.count("\n", 0, nul) + 1
+        raise RunFormatError(
+            f"{path}:{line}: a NUL character: this is a binary file, not a text "
+            f"(CSV/JSON) file (read as {encoding})"
+        )
+    return text, encoding
+
+
+@dataclass
+class _Table:
+    columns: dict  # name -> float array, in the file's units
+    lines: np.ndarray  # line number of each row
+    header_line: int
+    header_units: dict  # name -> unit given in the header
+    encoding: str
+
+
+def _show(cell: str) -> str:
+    return cell if cell.isprintable() and cell.strip() == cell and cell else repr(cell)
+
+
+def _split(line: str, delimiter: str) -> list[str]:
+    try:
+        cells = next(csv.reader([line], delimiter=delimiter), [])
+    except csv.Error:
+        cells = line.split(delimiter)
+    while cells and not cells[-1].strip():
+        cells.pop()  # a trailing separator, as some spreadsheets write
+    return cells
+
+
+def _read_table(path: Path) -> _Table:
+    text, encoding = _decoded(path, _read_bytes(path, MAX_FILE_BYTES, "a run file"))
+    lines = text.replace("\r\n", "\n").replace("\r", "\n").split("\n")
+    header_index = next(
+        (i for i, line in enumerate(lines) if line.strip() and not line.lstrip().startswith("#")),
+        None,
+    )
+    if header_index is None:
+        raise RunFormatError(
+            f"{path}:1: empty run file (expected a header {','.join(REQUIRED_COLUMNS)},target)"
+        )
+    header_line = header_index + 1
+    raw = lines[header_index]
+    delimiter = next((d for d in (",", "\t", ";") if d in raw), ",")
+    cells = _split(raw, delimiter)
+    names, header_units = _header(path, header_line, cells, encoding)
+    data, numbers_at = [], []
+    repeated = [c.strip() for c in cells]
+    for i in range(header_index + 1, len(lines)):
+        line = lines[i]
+        stripped = line.strip()
+        if not stripped or stripped.startswith("#") or not stripped.strip(delimiter + " "):
+            continue
+        if stripped[0].isalpha() and [c.strip() for c in _split(line, delimiter)] == repeated:
+            continue  # a repeated header, as in the seed's tables
+        data.append(line)
+        numbers_at.append(i + 1)
+        if len(data) > MAX_ROWS:
+            raise RunFormatError(
+                f"{path}:{i + 1}: more than {MAX_ROWS} rows of samples; split the run or "
+                "keep every n-th row (the figures and fit need far fewer)"
+            )
+    if len(data) < 2:
+        raise RunFormatError(f"{path}:{header_line}: fewer than two rows of samples")
+    values = _fast_values(data, delimiter, len(names))
+    if values is None:
+        values = _slow_values(path, data, numbers_at, delimiter, names)
+    line_numbers = np.asarray(numbers_at)
+    bad = ~np.isfinite(values)
+    if bad.any():
+        row, col = np.argwhere(bad)[0]
+        text_cell = _split(data[row], delimiter)[col].strip()
+        raise RunFormatError(
+            f"{path}:{line_numbers[row]}: {names[col]} {text_cell!r} is not a finite number"
+        )
+    columns = {name: np.ascontiguousarray(values[:, j]) for j, name in enumerate(names)}
+    return _Table(columns, line_numbers, header_line, header_units, encoding)
+
+
+def _header(path: Path, line: int, cells: list[str], encoding: str):
+    parsed = [parse_header_cell(cell) for cell in cells]
+    shown = ", ".join(_show(c) for c in cells)
+    found = [column for column, _ in parsed]
+    missing = [c for c in REQUIRED_COLUMNS if c not in found]
+    if missing and not any(found):
+        raise RunFormatError(
+            f"{path}:{line}: missing column {', '.join(missing)} (header has {shown}; "
+            "expected time,voltage,angle[,target] or 時間,入力電圧,出力角度[,目標角度], "
+            f"units optional in brackets, e.g. 時間[ms]; read as {encoding})"
+        )
+    names, units = [], {}
+    for cell, (column, unit) in zip(cells, parsed):
+        if column is None:
+            raise RunFormatError(
+                f"{path}:{line}: unknown column {_show(cell.strip())} (header has {shown}; "
+                "known: time/時間, voltage/入力電圧, angle/出力角度, target/目標角度, "
+                "each optionally with a unit in brackets)"
+            )
+        if column in names:
+            raise RunFormatError(f"{path}:{line}: two columns are {column} (header has {shown})")
+        if unit is not None:
+            if unit not in UNITS[column]:
+                raise RunFormatError(
+                    f"{path}:{line}: unknown unit {unit.lstrip('?')!r} for {column} in the "
+                    f"header (known: {', '.join(UNITS[column])})"
+                )
+            units[column] = unit
+        names.append(column)
+    if missing:
+        raise RunFormatError(
+            f"{path}:{line}: missing column {', '.join(missing)} "
+            f"(header has {shown}; expected time,voltage,angle[,target])"
+        )
+    return names, units
+
+
+def _fast_values(data: list[str], delimiter: str, width: int):
+    """All rows at once (numpy's C parser); None if any row is irregular."""
+    try:
+        values = np.loadtxt(
+            data, delimiter=delimiter, comments=None, quotechar='"', ndmin=2, dtype=float
+        )
+    except (ValueError, TypeError):
+        return None
+    return values if values.shape == (len(data), width) else None
+
+
+def _slow_values(path: Path, data, numbers_at, delimiter: str, names) -> np.ndarray:
+    """Row by row, for the first bad cell's message (or the rows numpy would not take)."""
+    values = np.empty((len(data), len(names)))
+    for i, (line, number) in enumerate(zip(data, numbers_at)):
+        cells = [c.strip() for c in _split(line, delimiter)]
+        if len(cells) != len(names):
+            hint = (
+                " (a decimal comma? write 1.67, not 1,67)"
+                if len(cells) > len(names) and delimiter == ","
+                else ""
+            )
+            raise RunFormatError(
+                f"{path}:{number}: {len(cells)} values, expected {len(names)} "
+                f"({','.join(names)}){hint}"
+            )
+        for j, (name, text) in enumerate(zip(names, cells)):
+            values[i, j] = _parse_number(path, number, name, text)
+    return values
+
+
+def _parse_number(path: Path, line: int, column: str, text: str) -> float:
+    normal = unicodedata.normalize("NFKC", text).strip()
+    try:
+        if "_" in normal:
+            raise ValueError
+        value = float(normal)
     except ValueError:
         hint = f" (a decimal comma? write {text.replace(',', '.')})" if "," in text else ""
-        raise RunFormatError(f"{path}:{line}: {column} {text!r} is not a number{hint}") from None
+        shown = text if len(text) <= 40 else text[:37] + "..."
+        raise RunFormatError(f"{path}:{line}: {column} {shown!r} is not a number{hint}") from None
     if not math.isfinite(value):
         raise RunFormatError(f"{path}:{line}: {column} {text!r} is not a finite number")
     return value
 
 
-def _read_rows(path: Path):
-    with open(path, encoding="utf-8", newline="") as fh:
-        numbered = [
-            (i, row)
-            for i, row in enumerate(csv.reader(fh), start=1)
-            if row and any(c.strip() for c in row) and not row[0].lstrip().startswith("#")
-        ]
-    if not numbered:
-        raise RunFormatError(
-            f"{path}:1: empty run file (expected a header {','.join(REQUIRED_COLUMNS)},target)"
-        )
-    header_line, header = numbered[0]
-    names = [h.strip() for h in header]
-    missing = [c for c in REQUIRED_COLUMNS if c not in names]
-    if missing:
-        units_hint = (
-            " -- units go in the JSON sidecar, not the header"
-            if any("[" in n for n in names)
-            else ""
-        )
-        raise RunFormatError(
-            f"{path}:{header_line}: missing column {', '.join(missing)} "
-            f"(header has {', '.join(names)}; expected time,voltage,angle[,target]){units_hint}"
-        )
-    unknown = [n for n in names if n not in UNITS]
-    if unknown:
-        raise RunFormatError(f"{path}:{header_line}: unknown column {', '.join(unknown)}")
-    rows = {n: [] for n in names}
-    for line, row in numbered[1:]:
-        cells = [c.strip() for c in row]
-        if cells == names:
-            continue  # a repeated header, as in the seed's tables
-        if len(cells) != len(names):
-            hint = " (a decimal comma? write 1.67, not 1,67)" if len(cells) > len(names) else ""
+def _merge_units(path: Path, meta: dict, table: _Table) -> dict:
+    """Units of the columns: from the header or from the metadata, never both."""
+    given = meta["units"]
+    header = table.header_units
+    if header and given:
+        conflict = [c for c in header if c in given and given[c] != header[c]]
+        if conflict or meta["units_from_sidecar"]:
+            cells = ", ".join(f"{c} [{u}]" for c, u in header.items())
+            said = ", ".join(f"{c}: {u}" for c, u in given.items())
             raise RunFormatError(
-                f"{path}:{line}: {len(cells)} values, expected {len(names)} ({','.join(names)}){hint}"
+                f"{path}:{table.header_line}: units are in both the header ({cells}) and the "
+                f"metadata 'units' ({said}); units go in the JSON sidecar or the header, not "
+                "both: remove one"
             )
-        for name, text in zip(names, cells):
-            rows[name].append((_parse_number(path, line, name, text), line))
-    if len(rows["time"]) < 2:
-        raise RunFormatError(f"{path}:{header_line}: fewer than two rows of samples")
-    return rows, header_line
+    return {**given, **header}
 
 
-def _check_time(path: Path, time: np.ndarray, lines: list[int], meta: dict) -> None:
+def _check_time(path: Path, time: np.ndarray, lines, meta: dict, units: dict) -> None:
     step = meta["log_interval"]
-    for i in range(1, len(time)):
-        dt = time[i] - time[i - 1]
-        if dt == 0:
-            raise RunFormatError(
-                f"{path}:{lines[i]}: time {time[i]:g} s repeats line {lines[i - 1]}"
-            )
-        if dt < 0:
-            raise RunFormatError(
-                f"{path}:{lines[i]}: time {time[i]:g} s goes back (line {lines[i - 1]} has {time[i - 1]:g} s)"
-            )
-        if abs(dt - step) > 1e-6 * max(1.0, step):
-            hint = ""
-            if abs(dt / step - 1000) < 1:
-                hint = ' (time in ms? set "units": {"time": "ms"} in the sidecar)'
-            raise RunFormatError(
-                f"{path}:{lines[i]}: time step {dt:g} s, but the metadata's log_interval is {step:g} s{hint}"
-            )
+    dt = np.diff(time)
+    bad = np.nonzero((dt <= 0) | (np.abs(dt - step) > 1e-6 * max(1.0, step)))[0]
+    if not bad.size:
+        return
+    i = int(bad[0]) + 1
+    d = float(dt[i - 1])
+    if d == 0:
+        raise RunFormatError(f"{path}:{lines[i]}: time {time[i]:g} s repeats line {lines[i - 1]}")
+    if d < 0:
+        raise RunFormatError(
+            f"{path}:{lines[i]}: time {time[i]:g} s goes back (line {lines[i - 1]} has {time[i - 1]:g} s)"
+        )
+    hint = ""
+    unit = units.get("time", "s")
+    if abs(d / step - 1000) < 1 and unit == "s":
+        hint = ' (time in ms? set "units": {"time": "ms"} in the sidecar, --units time=ms, or write the header as time[ms])'
+    elif abs(d / step - 1e-3) < 1e-6 and unit == "ms":
+        hint = " (time in s, while the units say ms?)"
+    elif not meta["log_interval_given"]:
+        hint = (
+            f" (no log_interval is given, so it defaults to the period; if a row is logged "
+            f'every {d:g} s, set "log_interval": {d:g} in the sidecar or pass --log-interval {d:g})'
+        )
+    raise RunFormatError(
+        f"{path}:{lines[i]}: time step {d:g} s, but the metadata's log_interval is {step:g} s{hint}"
+    )
+
+
+def _check_target(path: Path, target: np.ndarray, lines, meta: dict, units: dict) -> None:
+    """The target column must be the reference: servo-z analyses one fixed step."""
+    reference = meta["reference"]
+    tolerance = max(0.01, 0.005 * abs(reference))
+    off = np.nonzero(np.abs(target - reference) > tolerance)[0]
+    if not off.size:
+        return
+    i = int(off[0])
+    value = float(target[i])
+    hint = ""
+    if units.get("target", "deg") == "deg" and abs(math.degrees(value) - reference) <= tolerance:
+        hint = ' (the target looks like radians: set "units": {"target": "rad"})'
+    raise RunFormatError(
+        f"{path}:{lines[i]}: target {value:g} deg disagrees with the metadata's reference "
+        f"{reference:g} deg; a run is one step to a fixed reference: give the reference that "
+        f"was set, or drop the target column{hint}"
+    )

@@ -32,6 +32,8 @@ Examples
 from __future__ import annotations
 
 import math
+import numbers
+from array import array
 from dataclasses import dataclass, field, replace
 
 import numpy as np
@@ -39,7 +41,7 @@ import numpy as np
 from .._checks import check_delay
 from ..delay import gain_bound_closed_form
 
-__all__ = ["ServoModel", "SimulatedRun", "simulate", "simulate_run"]
+__all__ = ["ServoModel", "SimulatedRun", "simulate", "simulate_run", "MAX_SIMULATION_STEPS"]
 
 
 @dataclass(frozen=True)
@@ -105,8 +107,77 @@ class SimulatedRun:
     period: float = 0.0
 
 
-def _quantise(value: float, step: float) -> float:
-    return round(step * round(value / step), 12) if step else value
+#: Most controller samples one simulation may take (two float arrays of this length).
+MAX_SIMULATION_STEPS = 10_000_000
+
+
+def _real(value, name: str, *, positive: bool = False) -> float:
+    """``value`` as a finite float, else ``TypeError``/``ValueError`` naming ``name``."""
+    if isinstance(value, bool) or not isinstance(value, numbers.Real):
+        raise TypeError(f"{name} must be a real number, got {type(value).__name__}: {value!r}")
+    try:
+        number = float(value)
+    except OverflowError:
+        number = math.inf
+    if not math.isfinite(number) or (positive and number <= 0):
+        kind = "a positive finite number" if positive else "a finite number"
+        raise ValueError(f"{name} must be {kind}, got {value!r}")
+    return number
+
+
+def _rounder(step: float):
+    """``x -> round(step * round(x / step), 12)``, memoised on the integer count."""
+    cache: dict = {}
+
+    def quantise(x):
+        n = round(x / step)
+        q = cache.get(n)
+        if q is None:
+            q = cache[n] = round(step * n, 12)
+        return q
+
+    return quantise
+
+
+def _samples(model, gain, period, reference, n, initial_angle, noise):
+    """Measured angle θ_m(k) and applied voltage u(k), k = 0..n-1 (see :func:`simulate`).
+
+    A plain loop on Python floats.  Without noise, once θ stops changing and
+    the last d + 1 readings agree, every later sample repeats (the loop is
+    at rest, as the voltage rounding leaves it); the rest is then filled in.
+    """
+    d = model.delay
+    kc = gain * model.volts_per_degree
+    lo, hi = model.voltage_limits
+    increment = model.motor_rate * period
+    q_angle = _rounder(model.angle_step) if model.angle_step else None
+    q_volt = _rounder(model.voltage_step) if model.voltage_step else None
+    measured = array("d", bytes(8 * n))
+    applied = array("d", bytes(8 * n))
+    theta = float(initial_angle)
+    rest = n
+    for k in range(n):
+        reading = theta + noise[k] if noise is not None else theta
+        m = q_angle(reading) if q_angle is not None else reading
+        measured[k] = m
+        if k < d:
+            continue
+        u = kc * (reference - measured[k - d])
+        if q_volt is not None:
+            u = q_volt(u)
+        u = min(max(u, lo), hi)
+        applied[k] = u
+        moved = theta + increment * u
+        if moved == theta and noise is None and all(measured[j] == m for j in range(k - d, k)):
+            rest = k + 1
+            break
+        theta = moved
+    angle = np.frombuffer(measured, dtype=float)
+    voltage = np.frombuffer(applied, dtype=float)
+    if rest < n:
+        angle[rest:] = measured[rest - 1]
+        voltage[rest:] = applied[rest - 1]
+    return angle, voltage
 
 
 def simulate(
@@ -132,38 +203,44 @@ def simulate(
     [deg] to each reading before it is quantised (``rng`` makes it
     reproducible); the default is noise-free.
 
+    Raises ``ValueError`` for a non-finite or out-of-range argument and for
+    more than ``MAX_SIMULATION_STEPS`` samples.
+
     >>> sim = simulate(ServoModel(motor_rate=36.0), 1.0, 0.5, 1.0, 2.0)
     >>> sim.angle.tolist()        # the ideal loop g T/(z^2 - z + g T), g T = 1/2
     [0.0, 0.0, 0.5, 1.0, 1.25]
     """
-    for name, value in (("period", period), ("duration", duration)):
-        if not (math.isfinite(value) and value > 0):
-            raise ValueError(f"{name} must be a positive number, got {value!r}")
-    log_interval = period if log_interval is None else log_interval
-    every = round(log_interval / period)
-    if every < 1 or abs(log_interval / period - every) > 1e-6:
+    if not isinstance(model, ServoModel):
+        raise TypeError(f"model must be a ServoModel, got {type(model).__name__}")
+    gain = _real(gain, "gain")
+    period = _real(period, "period", positive=True)
+    reference = _real(reference, "reference")
+    duration = _real(duration, "duration", positive=True)
+    initial_angle = _real(initial_angle, "initial_angle")
+    angle_noise = _real(angle_noise, "angle_noise")
+    if angle_noise < 0:
+        raise ValueError(f"angle_noise must be a finite number >= 0, got {angle_noise!r}")
+    log_interval = (
+        period if log_interval is None else _real(log_interval, "log_interval", positive=True)
+    )
+    ratio = log_interval / period
+    every = round(ratio)
+    if every < 1 or abs(ratio - every) > 1e-6:
         raise ValueError(
             f"log_interval {log_interval:g} s is not a whole multiple of the period {period:g} s"
         )
-    n = int(round(duration / period)) + 1
-    d = model.delay
-    kc, step_u = gain * model.volts_per_degree, model.voltage_step
-    lo, hi = model.voltage_limits
-    increment = model.motor_rate * period
-    theta = float(initial_angle)
-    if angle_noise < 0 or not math.isfinite(angle_noise):
-        raise ValueError(f"angle_noise must be a finite number >= 0, got {angle_noise!r}")
-    noise = np.zeros(n)
+    steps = duration / period
+    if steps + 1 > MAX_SIMULATION_STEPS:
+        raise ValueError(
+            f"duration {duration:g} s at period {period:g} s is {steps + 1:.3g} samples; "
+            f"simulate() takes at most {MAX_SIMULATION_STEPS:.0e} "
+            f"(about {MAX_SIMULATION_STEPS * 24 / 1e6:.0f} MB): shorten the duration"
+        )
+    n = int(round(steps)) + 1
+    noise = None
     if angle_noise:
         noise = (rng if rng is not None else np.random.default_rng(0)).normal(0.0, angle_noise, n)
-    measured = np.empty(n)
-    applied = np.zeros(n)
-    for k in range(n):
-        measured[k] = _quantise(theta + noise[k], model.angle_step)
-        if k >= d:
-            u = _quantise(kc * (reference - measured[k - d]), step_u)
-            applied[k] = min(max(u, lo), hi)
-        theta += increment * applied[k]
+    measured, applied = _samples(model, gain, period, reference, n, initial_angle, noise)
     idx = np.arange(0, n, every)
     return SimulatedRun(
         time=np.round(idx * period, 12),
@@ -178,6 +255,13 @@ def simulate(
 def simulate_run(model: ServoModel, run) -> SimulatedRun:
     """Simulate the conditions of a measured :class:`~derivations.lab.runs.Run`."""
     duration = float(run.time[-1] - run.time[0])
+    steps = duration / run.period + 1
+    if steps > MAX_SIMULATION_STEPS:
+        raise ValueError(
+            f"run {run.name}: {duration:g} s at T = {run.period:g} s is {steps:.3g} controller "
+            f"samples; the simulation takes at most {MAX_SIMULATION_STEPS:.0e}: analyse a "
+            "shorter part of the run"
+        )
     sim = simulate(
         model,
         run.gain,
