@@ -57,6 +57,7 @@ bench: $(STAMP)
 	$(PY) bench/bench_core.py
 	$(PY) bench/bench_plants.py
 	$(PY) bench/bench_compare.py
+	$(PY) bench/bench_lab.py
 	$(PY) bench/bench_builder.py
 
 clean:

@@ -120,7 +120,9 @@ def unified_step_differences(g, T, k) -> dict[str, sp.Expr]:
     real = 1 - (p1 ** (k + 1) - p2 ** (k + 1)) / (p1 - p2)
     double = 1 - (k + 1) / 2**k
     return {
-        "gT > 1/4": sp.simplify(sp.powsimp(sp.expand(branches["gT > 1/4"] - oscillating), force=True)),
+        "gT > 1/4": sp.simplify(
+            sp.powsimp(sp.expand(branches["gT > 1/4"] - oscillating), force=True)
+        ),
         "gT < 1/4": sp.simplify(sp.expand(sp.expand_power_exp(branches["gT < 1/4"] - real))),
         "gT = 1/4": sp.simplify(branches["gT = 1/4"] - double),
     }

@@ -49,6 +49,7 @@ import sys
 import tempfile
 import time
 from concurrent.futures import ThreadPoolExecutor
+from dataclasses import dataclass
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -61,6 +62,69 @@ from derivations._atomic import write_bytes_atomically  # noqa: E402
 
 HANDOUTS = ROOT / "handouts"
 COMBINED = "servo-z_handouts.pdf"
+EXERCISES = "servo-z_exercises.pdf"  # the exercise notebook without its solutions
+SOLUTIONS = "servo-z_solutions.pdf"  # ... with them, for the lecturer
+
+
+@dataclass(frozen=True)
+class Edition:
+    """One way of printing the notebooks.
+
+    ``student``: prose, math, tables and figures -- every code cell's input
+    is hidden unless the cell is tagged ``show-code`` (the one line that
+    matters), a code cell without outputs disappears, and cells tagged
+    ``solution`` are left out.  ``code``: today's view with all code and
+    the solutions, for self-study.  ``solutions``: the student view with the
+    solutions (only for the exercise notebook).
+    """
+
+    name: str
+    folder: str  # under --out; "" for the top level
+    hide_code: bool
+    solutions: bool
+
+
+STUDENT = Edition("student", "", hide_code=True, solutions=False)
+CODE = Edition("code", "code", hide_code=False, solutions=True)
+WITH_SOLUTIONS = Edition("solutions", "solutions", hide_code=True, solutions=True)
+EDITIONS = (STUDENT, CODE)
+
+
+def is_exercises(path: Path) -> bool:
+    return path.stem.endswith("_exercises")
+
+
+def edition_copy(nb, edition: Edition):
+    """The cells of ``nb`` that ``edition`` prints, with hide tags set (see :class:`Edition`).
+
+    >>> nb = nbformat.v4.new_notebook(cells=[
+    ...     nbformat.v4.new_code_cell("import numpy"),
+    ...     nbformat.v4.new_code_cell("1 + 1", outputs=[nbformat.v4.new_output(
+    ...         "execute_result", {"text/plain": "2"}, execution_count=1)]),
+    ...     nbformat.v4.new_markdown_cell("answer", metadata={"tags": ["solution"]})])
+    >>> [c.metadata.get("tags") for c in edition_copy(nb, STUDENT).cells]
+    [['hide-input']]
+    >>> len(edition_copy(nb, CODE).cells)
+    3
+    """
+    nb = copy.deepcopy(nb)
+    kept = []
+    for cell in nb.cells:
+        tags = list(cell.get("metadata", {}).get("tags", []))
+        if "solution" in tags and not edition.solutions:
+            continue
+        if cell.cell_type == "code" and edition.hide_code and "show-code" not in tags:
+            if not cell.get("outputs"):
+                continue  # set-up and assertion cells: nothing to show
+            if "hide-input" not in tags:
+                tags.append("hide-input")
+        if tags:
+            cell.setdefault("metadata", {})["tags"] = tags
+        kept.append(cell)
+    nb.cells = kept
+    return nb
+
+
 NAME = re.compile(r"^\d\d_[A-Za-z0-9_]+\.ipynb$")
 
 
@@ -407,16 +471,19 @@ def _show(path: Path) -> str:
 
 def _remove_stale(out: Path, stem: str | None) -> None:
     """Remove a failed notebook's PDF and intermediate files, and the combined PDF."""
-    names = [COMBINED]
+    names = [COMBINED, f"{CODE.folder}/{COMBINED}", EXERCISES, SOLUTIONS]
     if stem is not None:
-        names += [
-            f"{stem}.pdf",
-            f"executed/{stem}.ipynb",
-            f"typst/{stem}.ipynb",
-            f"typst/{stem}.typ",
-            f"typst/{stem}.main.typ",
-        ]
-        shutil.rmtree(out / "typst" / "media" / stem, ignore_errors=True)
+        names.append(f"executed/{stem}.ipynb")
+        for edition in (*EDITIONS, WITH_SOLUTIONS):
+            sub = f"{edition.folder}/" if edition.folder else ""
+            typ = f"typst/{edition.name}"
+            names += [
+                f"{sub}{stem}.pdf",
+                f"{typ}/{stem}.ipynb",
+                f"{typ}/{stem}.typ",
+                f"{typ}/{stem}.main.typ",
+            ]
+            shutil.rmtree(out / typ / "media" / stem, ignore_errors=True)
     for name in names:
         path = out / name
         if path.is_file():
@@ -455,8 +522,9 @@ def _build(args, paths: list[Path], out: Path) -> int:
         except run_notebooks.BadNotebook as exc:
             return _fail(out, f"[{i}/{n}] {path.name}", path.stem, exc)
         notebooks.append(nb)
-    typ_dir.mkdir(parents=True, exist_ok=True)
-    shutil.copyfile(HANDOUTS / "style.typ", typ_dir / "style.typ")
+    for edition in (*EDITIONS, WITH_SOLUTIONS):
+        (typ_dir / edition.name).mkdir(parents=True, exist_ok=True)
+        shutil.copyfile(HANDOUTS / "style.typ", typ_dir / edition.name / "style.typ")
     version, date, stamp = version_and_date()
     start = time.perf_counter()
 
@@ -468,40 +536,60 @@ def _build(args, paths: list[Path], out: Path) -> int:
         run_notebooks.write_atomically(nb, exec_dir / path.name)
         return prepare(nb, path.name, stored=False), time.perf_counter() - t0
 
-    bodies = []
+    def typeset(path: Path, printable, edition: Edition) -> tuple[Path, bytes, int]:
+        folder = typ_dir / edition.name
+        source = folder / path.name  # the printable copy pandoc reads
+        run_notebooks.write_atomically(edition_copy(printable, edition), source)
+        body = to_typst(source, folder, folder=path.parent)
+        single = folder / f"{path.stem}.main.typ"
+        single.write_text(wrapper([body], version, date, combined=False), encoding="utf-8")
+        pdf, pages = compile_pdf(single, stamp)
+        return body, pdf, pages
+
+    bodies: dict[str, list[Path]] = {e.name: [] for e in EDITIONS}
     with ThreadPoolExecutor(max_workers=args.jobs) as pool:
         futures = [pool.submit(execute, p, nb) for p, nb in zip(paths, notebooks)]
         for i, (path, future) in enumerate(zip(paths, futures), start=1):
             try:
                 printable, seconds = future.result()
-                source = typ_dir / path.name  # the printable copy pandoc reads
-                run_notebooks.write_atomically(printable, source)
-                body = to_typst(source, typ_dir, folder=path.parent)
-                single = typ_dir / f"{path.stem}.main.typ"
-                single.write_text(wrapper([body], version, date, combined=False), encoding="utf-8")
                 t0 = time.perf_counter()
-                pdf, pages = compile_pdf(single, stamp)
-                write_bytes_atomically(out / f"{path.stem}.pdf", pdf)
+                pages = {}
+                for edition in EDITIONS:
+                    body, pdf, pages[edition.name] = typeset(path, printable, edition)
+                    folder = out / edition.folder
+                    write_bytes_atomically(folder / f"{path.stem}.pdf", pdf)
+                    bodies[edition.name].append(body)
+                    if edition is STUDENT and is_exercises(path):
+                        write_bytes_atomically(out / EXERCISES, pdf)
+                if is_exercises(path):
+                    _, pdf, pages["solutions"] = typeset(path, printable, WITH_SOLUTIONS)
+                    write_bytes_atomically(out / SOLUTIONS, pdf)
             except (run_notebooks.NotebookError, run_notebooks.BadNotebook, BuildError) as exc:
                 for f in futures:
                     f.cancel()
                 return _fail(out, f"[{i}/{n}] {path.name}", path.stem, exc)
-            bodies.append(body)
             ran = "stored outputs" if args.stored else f"executed {seconds:.1f} s"
+            counts = ", ".join(f"{k} {v}" for k, v in pages.items())
             print(
                 f"[{i}/{n}] {path.name}: {ran}, typeset {time.perf_counter() - t0:.2f} s, "
-                f"{pages} pages -> {_show(out / f'{path.stem}.pdf')}",
+                f"pages: {counts} -> {_show(out / f'{path.stem}.pdf')}",
                 flush=True,
             )
     if not args.no_combined and n > 1:
-        combined = typ_dir / "combined.main.typ"
-        combined.write_text(wrapper(bodies, version, date, combined=True), encoding="utf-8")
-        try:
-            pdf, pages = compile_pdf(combined, stamp)
-        except BuildError as exc:
-            return _fail(out, "combined handout", None, exc)
-        write_bytes_atomically(out / COMBINED, pdf)
-        print(f"combined handout: {pages} pages -> {_show(out / COMBINED)}")
+        for edition in EDITIONS:
+            combined = typ_dir / edition.name / "combined.main.typ"
+            combined.write_text(
+                wrapper(bodies[edition.name], version, date, combined=True), encoding="utf-8"
+            )
+            try:
+                pdf, pages = compile_pdf(combined, stamp)
+            except BuildError as exc:
+                return _fail(out, "combined handout", None, exc)
+            target = out / edition.folder / COMBINED
+            write_bytes_atomically(target, pdf)
+            print(
+                f"combined handout ({edition.name}): {pages} pages -> {_show(target)}", flush=True
+            )
     print(f"{n} handout{'s' if n != 1 else ''} in {time.perf_counter() - start:.1f} s")
     return 0
 

@@ -27,6 +27,7 @@ NOTEBOOKS = [
     "05_errata",
     "06_explorer",
     "07_other_plants",
+    "09_glossary",
 ]
 
 
@@ -48,8 +49,10 @@ def text_of(path):
 def test_one_pdf_per_notebook_and_a_combined_one(handouts):
     pdfs = sorted(p.name for p in handouts.glob("*.pdf"))
     assert pdfs == sorted([f"{n}.pdf" for n in NOTEBOOKS] + ["servo-z_handouts.pdf"])
+    code = sorted(p.name for p in (handouts / "code").glob("*.pdf"))
+    assert code == pdfs  # the code edition: the same files with the code shown
     pages = {n: len(pypdf.PdfReader(handouts / f"{n}.pdf").pages) for n in NOTEBOOKS}
-    assert all(2 <= p <= 12 for p in pages.values()), pages
+    assert all(1 <= p <= 12 for p in pages.values()), pages
     combined = pypdf.PdfReader(handouts / "servo-z_handouts.pdf")
     assert sum(pages.values()) <= len(combined.pages) <= sum(pages.values()) + 3
     assert all(abs(float(page.mediabox.width) - 595.28) < 1 for page in combined.pages)  # A4
@@ -104,11 +107,22 @@ def test_japanese_font_is_embedded(handouts):
     assert all(embedded.values())
 
 
-def test_hidden_code_is_hidden_and_other_code_shown(handouts):
+def test_the_student_edition_has_no_code(handouts):
+    for body in (handouts / "typst" / "student").glob("0*.typ"):
+        assert "```python" not in body.read_text(encoding="utf-8"), body.name
     text = text_of(handouts / "01_pulse_transfer_function.pdf")
+    assert "zoh_discretize(1 / s, s, z, T)" not in text and "import " not in text
+    assert "Pulse transfer function" in text and "T/(z" in "".join(text.split())
+    student = len(pypdf.PdfReader(handouts / "servo-z_handouts.pdf").pages)
+    code = len(pypdf.PdfReader(handouts / "code" / "servo-z_handouts.pdf").pages)
+    assert student < 0.75 * code
+
+
+def test_hidden_code_is_hidden_and_other_code_shown(handouts):
+    text = text_of(handouts / "code" / "01_pulse_transfer_function.pdf")
     assert "import control as ct" not in text  # the set-up cell is tagged hide-input
     assert "zoh_discretize(1 / s, s, z, T)" in text  # ordinary code is shown
-    explorer = text_of(handouts / "06_explorer.pdf")
+    explorer = text_of(handouts / "code" / "06_explorer.pdf")
     assert (
         "FloatSlider" not in explorer and "interactive(" not in explorer
     )  # hide-cell: the widget cell
@@ -127,8 +141,11 @@ def test_equation_numbers_and_math(handouts):
 
 def test_two_builds_are_identical(handouts, tmp_path):
     assert build(tmp_path) == 0
-    for pdf in handouts.glob("*.pdf"):
-        assert (tmp_path / pdf.name).read_bytes() == pdf.read_bytes(), pdf.name
+    pdfs = sorted(handouts.rglob("*.pdf"))
+    assert len(pdfs) == 2 * (len(NOTEBOOKS) + 1)
+    for pdf in pdfs:
+        name = pdf.relative_to(handouts)
+        assert (tmp_path / name).read_bytes() == pdf.read_bytes(), name
 
 
 def test_typst_warning_fails_the_build(tmp_path):
