@@ -27,6 +27,7 @@ NOTEBOOKS = [
     "05_errata",
     "06_explorer",
     "07_other_plants",
+    "08_exercises",
     "09_glossary",
 ]
 
@@ -48,9 +49,10 @@ def text_of(path):
 
 def test_one_pdf_per_notebook_and_a_combined_one(handouts):
     pdfs = sorted(p.name for p in handouts.glob("*.pdf"))
-    assert pdfs == sorted([f"{n}.pdf" for n in NOTEBOOKS] + ["servo-z_handouts.pdf"])
+    extra = ["servo-z_exercises.pdf", "servo-z_solutions.pdf"]
+    assert pdfs == sorted([f"{n}.pdf" for n in NOTEBOOKS] + ["servo-z_handouts.pdf"] + extra)
     code = sorted(p.name for p in (handouts / "code").glob("*.pdf"))
-    assert code == pdfs  # the code edition: the same files with the code shown
+    assert code == sorted(set(pdfs) - set(extra))  # the code edition: the code shown
     pages = {n: len(pypdf.PdfReader(handouts / f"{n}.pdf").pages) for n in NOTEBOOKS}
     assert all(1 <= p <= 12 for p in pages.values()), pages
     combined = pypdf.PdfReader(handouts / "servo-z_handouts.pdf")
@@ -118,6 +120,21 @@ def test_the_student_edition_has_no_code(handouts):
     assert student < 0.75 * code
 
 
+def test_exercises_without_and_solutions_with_answers(handouts):
+    exercises = text_of(handouts / "servo-z_exercises.pdf")
+    solutions = text_of(handouts / "servo-z_solutions.pdf")
+    assert exercises == text_of(handouts / "08_exercises.pdf")
+    assert len(re.findall(r"Exercise 8\.\d+", exercises)) >= 12
+    assert "Solution 8." not in exercises and "Solution 8." not in text_of(
+        handouts / "servo-z_handouts.pdf"
+    )
+    assert len(re.findall(r"Solution 8\.\d+", solutions)) == len(
+        re.findall(r"Exercise 8\.\d+", exercises)
+    )
+    assert "identify(" not in solutions  # the answers' code is hidden, their results shown
+    assert "limit cycle" in solutions and "0.618" in solutions
+
+
 def test_hidden_code_is_hidden_and_other_code_shown(handouts):
     text = text_of(handouts / "code" / "01_pulse_transfer_function.pdf")
     assert "import control as ct" not in text  # the set-up cell is tagged hide-input
@@ -142,7 +159,7 @@ def test_equation_numbers_and_math(handouts):
 def test_two_builds_are_identical(handouts, tmp_path):
     assert build(tmp_path) == 0
     pdfs = sorted(handouts.rglob("*.pdf"))
-    assert len(pdfs) == 2 * (len(NOTEBOOKS) + 1)
+    assert len(pdfs) == 2 * (len(NOTEBOOKS) + 1) + 2
     for pdf in pdfs:
         name = pdf.relative_to(handouts)
         assert (tmp_path / name).read_bytes() == pdf.read_bytes(), name
