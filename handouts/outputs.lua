@@ -208,6 +208,30 @@ end
 
 local cell_index = 0
 
+-- A Markdown cell that opens with a heading containing "まとめ" is the
+-- notebook's summary: typeset as one box, never split across pages.  A
+-- cell whose last paragraph ends with a colon introduces what follows (a
+-- figure, a table, an output): that paragraph is kept on the page of the
+-- next block (Typst's sticky blocks).
+local SUMMARY_BOX =
+  "#block(breakable: false, width: 100%, fill: luma(244), inset: (x: 8pt, y: 6pt), radius: 3pt)["
+
+local function layout_markdown_cell(div)
+  local first = div.content[1]
+  if first and first.t == "Header" and pandoc.utils.stringify(first):find("まとめ", 1, true) then
+    return { pandoc.RawBlock("typst", SUMMARY_BOX), div, pandoc.RawBlock("typst", "]") }
+  end
+  local last = div.content[#div.content]
+  if last and last.t == "Para" and pandoc.utils.stringify(last):match(":%s*$") then
+    div.content[#div.content] = pandoc.Div({
+      pandoc.RawBlock("typst", "#block(sticky: true)["),
+      last,
+      pandoc.RawBlock("typst", "]"),
+    })
+  end
+  return div
+end
+
 function Div(div)
   if div.classes:includes("output") then
     return choose_output(div)
@@ -233,6 +257,9 @@ function Div(div)
       return { pandoc.RawBlock("typst", "#block(breakable: false)["), div, pandoc.RawBlock("typst", "]") }
     end
     return div
+  end
+  if div.classes:includes("cell") and div.classes:includes("markdown") then
+    return layout_markdown_cell(div)
   end
   if div.classes:includes("cell") then
     return div

@@ -3,14 +3,19 @@
 Sampled signals are drawn as steps (``where="post"``: a voltage holds over
 its sample period, as the zero-order hold does) with markers at the logged
 samples.  Labels carry the report's Japanese terms (入力電圧, 出力角度, 時間)
-set in IPAexGothic from the pinned ``matplotlib-fontja`` wheel.
+set in IPAexGothic from the pinned ``matplotlib-fontja`` wheel.  Every axis
+label names one quantity, its symbol and its unit in brackets; ``[-]``
+marks a dimensionless quantity (a ratio, a coordinate of the z-plane) and
+``[samples]`` a time counted in sampling periods.  Symbols with sub- or
+superscripts are set as mathtext (``$\\theta/\\theta_d$``), never as literal
+markup.
 
 Examples
 --------
 >>> from derivations.lab.runs import bundled_runs
 >>> fig = run_figure(bundled_runs()[1])
 >>> [ax.get_ylabel() for ax in fig.axes]
-['入力電圧 input voltage [V]', '出力角度 output angle [deg]']
+['入力電圧 input voltage u [V]', '出力角度 output angle θ [deg]']
 """
 
 from __future__ import annotations
@@ -26,17 +31,27 @@ from matplotlib.figure import Figure
 __all__ = [
     "run_figure",
     "explorer_figure",
+    "explorer_grid_figure",
+    "explorer_grid_gains",
     "style",
     "STYLE",
     "VOLTAGE_LABEL",
     "ANGLE_LABEL",
     "TIME_LABEL",
+    "SAMPLE_LABEL",
+    "RATIO_LABEL",
+    "RE_Z_LABEL",
+    "IM_Z_LABEL",
     "JAPANESE_FONT",
 ]
 
-VOLTAGE_LABEL = "入力電圧 input voltage [V]"
-ANGLE_LABEL = "出力角度 output angle [deg]"
-TIME_LABEL = "時間 time [s]"
+VOLTAGE_LABEL = "入力電圧 input voltage u [V]"
+ANGLE_LABEL = "出力角度 output angle θ [deg]"
+TIME_LABEL = "時間 time t [s]"
+SAMPLE_LABEL = "時間 time k [samples]"
+RATIO_LABEL = r"出力角度比 angle ratio $\theta/\theta_d$ [-]"
+RE_Z_LABEL = "実部 Re z [-]"
+IM_Z_LABEL = "虚部 Im z [-]"
 JAPANESE_FONT = "IPAexGothic"
 
 #: The rc settings every figure of servo-z is drawn with.  Importing this
@@ -132,12 +147,89 @@ def explorer_figure(gain: float, period: float, delay: int = 1, samples: int = 4
     """Poles of ``z^d (z - 1) + gT`` with the unit circle, and the step response.
 
     The ideal loop of the report with ``d`` samples of delay: left, its
-    poles (numeric roots) in the z-plane; right, ``θ(k)`` by the loop's own
-    recursion, drawn as samples.  Used by the interactive explorer and its
-    static fallback.
+    poles (:func:`~derivations.ideal_loop.loop_poles`) in the z-plane;
+    right, ``θ(kT)/θ_d`` by the loop's own recursion, drawn as samples
+    against time in seconds.  The view of the interactive explorer.
+
+    Parameters
+    ----------
+    gain : float
+        The constant gain g [1/s].
+    period : float
+        The sampling period T [s].
+    delay : int
+        The computation delay d [samples].
+    samples : int
+        How many sampling periods to draw.
+
+    Examples
+    --------
+    >>> fig = explorer_figure(7.0, 0.1, delay=0)
+    >>> poles = fig.axes[0].get_lines()[1]  # the first line is the unit circle
+    >>> poles.get_gid(), poles.get_xdata().round(3).tolist()
+    ('poles', [0.3])
     """
     with style():
         return _explorer_figure(gain, period, delay, samples)
+
+
+def explorer_grid_gains(delay: int) -> tuple[float, ...]:
+    """The gT of the static grid's columns for ``d`` samples of delay.
+
+    0.1, 0.25 (the repeated pole for d = 1), 0.5 and 0.9, and one value just
+    beyond the bound ``2 sin(π/(2(2d+1)))`` (1.1 times it, to two digits):
+    unstable for every d, in increasing order.
+
+    >>> [explorer_grid_gains(d) for d in (0, 3)]
+    [(0.1, 0.25, 0.5, 0.9, 2.2), (0.1, 0.25, 0.49, 0.5, 0.9)]
+    """
+    from ..delay import gain_bound_closed_form  # noqa: PLC0415
+
+    unstable = float(f"{1.1 * float(gain_bound_closed_form(delay, 1)):.2g}")
+    return tuple(sorted((0.1, 0.25, 0.5, 0.9, unstable)))
+
+
+def explorer_grid_figure(delay: int, gains=None, samples: int = 30) -> Figure:
+    """The explorer's static views for one delay: poles over step response, per gT.
+
+    One column per ``x = gT`` (default :func:`explorer_grid_gains`): top,
+    the poles of ``z^d (z - 1) + x`` and the unit circle; bottom, the step
+    response ``θ(k)/θ_d`` against the sample number k.  In samples the
+    response depends on gT alone, so the grid holds for every T.  Drawn
+    where no kernel runs the sliders (GitHub, the site, the PDF handouts).
+    Pole location against transient response as in Ogata, *Discrete-Time
+    Control Systems*, 2nd ed., sec. 4-3.
+
+    Examples
+    --------
+    >>> fig = explorer_grid_figure(0)
+    >>> [ax.get_title().splitlines()[0] for ax in fig.axes[:5]]
+    ['gT = 0.1', 'gT = 0.25', 'gT = 0.5', 'gT = 0.9', 'gT = 2.2']
+    """
+    with style():
+        return _explorer_grid_figure(delay, gains, samples)
+
+
+def _draw_poles(ax, poles, lim, *, ms=9):
+    import numpy as np  # noqa: PLC0415
+
+    radius = float(np.max(np.abs(poles)))
+    circle = np.exp(1j * np.linspace(0, 2 * np.pi, 361))
+    ax.plot(circle.real, circle.imag, color="0.4", lw=1)
+    ax.plot(
+        poles.real,
+        poles.imag,
+        "x",
+        color="C3" if radius >= 1 else "C0",
+        ms=ms,
+        mew=2,
+        gid="poles",
+    )
+    ax.set_aspect("equal")
+    ax.set_xlim(-lim, lim)
+    ax.set_ylim(-lim, lim)
+    ax.grid(alpha=0.3)
+    return radius
 
 
 def _explorer_figure(gain, period, delay, samples):
@@ -148,34 +240,70 @@ def _explorer_figure(gain, period, delay, samples):
 
     x = gain * period
     poles = loop_poles(x, delay)
-    radius = float(np.max(np.abs(poles)))
     bound = float(gain_bound_closed_form(delay, 1))
     fig = Figure(figsize=(9.0, 3.4), layout="constrained")
     ax_z, ax_y = fig.subplots(1, 2, gridspec_kw={"width_ratios": [1, 1.6]})
-    circle = np.exp(1j * np.linspace(0, 2 * np.pi, 361))
-    ax_z.plot(circle.real, circle.imag, color="0.4", lw=1)
-    ax_z.plot(poles.real, poles.imag, "x", color="C3" if radius >= 1 else "C0", ms=9, mew=2)
-    ax_z.set_aspect("equal")
-    lim = max(1.25, radius * 1.1)
-    ax_z.set_xlim(-lim, lim)
-    ax_z.set_ylim(-lim, lim)
-    ax_z.set_xlabel("Re z")
-    ax_z.set_ylabel("Im z")
+    radius = float(np.max(np.abs(poles)))
+    _draw_poles(ax_z, poles, max(1.25, radius * 1.1))
+    ax_z.set_xlabel(RE_Z_LABEL)
+    ax_z.set_ylabel(IM_Z_LABEL)
     ax_z.set_title(f"極 poles, max |z| = {radius:.3f}", fontsize=10)
-    ax_z.grid(alpha=0.3)
+    stable = x < bound
+    color = "C0" if stable else "C3"
     k = np.arange(samples + 1)
     y = ideal_step(x, samples, delay)
-    ax_y.step(k * period, np.clip(y, -3, 5), where="post", color="C0")
-    ax_y.plot(k * period, np.clip(y, -3, 5), ".", color="C0", ms=4)
+    ax_y.step(k * period, np.clip(y, -3, 5), where="post", color=color)
+    ax_y.plot(k * period, np.clip(y, -3, 5), ".", color=color, ms=4)
     ax_y.axhline(1, color="0.5", lw=0.8, ls=":")
     ax_y.set_ylim(-0.5 if y.min() > -0.5 else -3.2, 2.2 if y.max() < 2.2 else 5.2)
     ax_y.set_xlabel(TIME_LABEL)
-    ax_y.set_ylabel("出力角度 θ / θ_d")
-    verdict = "stable 安定" if x < bound else "unstable 不安定"
+    ax_y.set_ylabel(RATIO_LABEL)
+    verdict = "stable 安定" if stable else "unstable 不安定"
     ax_y.set_title(
-        f"g = {gain:g}, T = {period:g} s, d = {delay}: gT = {x:.3g} "
-        f"(bound {bound:.3g}) — {verdict}",
+        f"g = {gain:g} s$^{{-1}}$, T = {period:g} s, d = {delay}: gT = {x:.3g}, "
+        f"bound {bound:.3g} — {verdict}",
         fontsize=10,
     )
     ax_y.grid(alpha=0.3)
+    return fig
+
+
+def _explorer_grid_figure(delay, gains, samples):
+    import numpy as np  # noqa: PLC0415
+
+    from ..delay import gain_bound_closed_form  # noqa: PLC0415
+    from ..ideal_loop import ideal_step, loop_poles  # noqa: PLC0415
+
+    xs = tuple(explorer_grid_gains(delay) if gains is None else gains)
+    bound = float(gain_bound_closed_form(delay, 1))
+    poles = [loop_poles(x, delay) for x in xs]
+    lim = max(1.5, 1.1 * max(float(np.max(np.abs(p))) for p in poles))
+    fig = Figure(figsize=(9.0, 4.3), layout="constrained")
+    axes = fig.subplots(2, len(xs), gridspec_kw={"height_ratios": [1, 0.85]}, squeeze=False)
+    k = np.arange(samples + 1)
+    for x, p, ax_z, ax_y in zip(xs, poles, axes[0], axes[1], strict=True):
+        radius = _draw_poles(ax_z, p, lim, ms=7)
+        ax_z.set_xlabel(RE_Z_LABEL, fontsize=8)
+        ax_z.set_ylabel(IM_Z_LABEL, fontsize=8)
+        stable = x < bound
+        ax_z.set_title(
+            f"gT = {x:g}\nmax |z| = {radius:.2f}, {'安定' if stable else '不安定'}",
+            fontsize=9,
+            color="black" if stable else "C3",
+        )
+        y = ideal_step(x, samples, delay)
+        color = "C0" if stable else "C3"
+        ax_y.step(k, y, where="post", color=color, lw=1)
+        ax_y.plot(k, y, ".", color=color, ms=3)
+        ax_y.axhline(1, color="0.5", lw=0.8, ls=":")
+        ax_y.set_ylim(-0.7, 2.7)
+        ax_y.set_xlabel(SAMPLE_LABEL, fontsize=8)
+        ax_y.set_ylabel(RATIO_LABEL, fontsize=8)
+        ax_y.grid(alpha=0.3)
+        for ax in (ax_z, ax_y):
+            ax.tick_params(labelsize=7)
+    fig.suptitle(
+        f"d = {delay}: 安定 stable for gT < 2 sin(π/{2 * (2 * delay + 1)}) = {bound:.3g}",
+        fontsize=11,
+    )
     return fig
