@@ -9,6 +9,7 @@ from derivations import (
     closed_loop,
     hurwitz_matrix,
     hurwitz_minors,
+    inverse_z,
     stable_interval,
     step_response,
     zoh_discretize,
@@ -97,11 +98,43 @@ def test_eq11_partial_fractions_are_wrong():
     assert abs(sp.N((claimed - target).subs(point))) > 1e-3
 
 
-def test_eq13_sequence_is_wrong():
+def test_eq13_is_not_the_impulse_response():
+    # the report's g(k) is the inverse z-transform of its G(z) = r * eq. (4): r h(k)
     values = {g: sp.Rational(1, 10), T: 1, r: 1}
-    reference = series_coefficients(EQUATIONS["10"].subs(values), z, 6)
+    reference = series_coefficients((r * EQUATIONS["4"]).subs(values), z, 6)
     claimed = [sp.N(EQUATIONS["13"](i).subs(values)) for i in range(6)]
-    assert any(abs(c - sp.N(v)) > 1e-3 for c, v in zip(claimed, reference))
-    # the derived closed form does reproduce the recursion
+    assert all(abs(c - sp.N(v)) > 1e-1 for c, v in zip(claimed, reference))
+    # the library's inverse z-transform of eq. (4) does reproduce the power series
+    h = inverse_z(H, z, k).subs(values)
+    assert all(abs(sp.N(h.subs(k, i) - v)) < 1e-20 for i, v in enumerate(reference))
+    # and the step response is the running sum of the impulse response (report: r * sum g(k))
     y = step_response(H, z, k, r=r).subs(values)
-    assert all(abs(sp.N(y.subs(k, i) - v)) < 1e-20 for i, v in enumerate(reference))
+    assert all(
+        abs(sp.N(y.subs(k, i) - sum(reference[: i + 1]))) < 1e-20 for i in range(len(reference))
+    )
+
+
+def test_inverse_of_a_over_1_plus_b_zinv_is_a_times_minus_b_to_the_k():
+    # report eq. (12) -> (13) writes a b^k; the series of a z / (z + b) says a (-b)^k
+    a, b = sp.Rational(3, 2), sp.Rational(1, 3)
+    coeffs = series_coefficients(a * z / (z + b), z, 6)
+    assert coeffs == [a * (-b) ** i for i in range(6)]
+    assert coeffs != [a * b**i for i in range(6)]
+
+
+def test_eq9_at_gT_one_quarter_is_a_double_root_neither_case_of_5_1():
+    assert [w.subs(g, 1 / (4 * T)) for w in EQUATIONS["9"]] == [-3, -3]
+
+
+def test_real_parts_of_z_poles_say_nothing_about_stability():
+    # section 5.1's "real parts negative" applied to eq. (4): at gT = 1/2 the z-poles have
+    # real part 1/2 yet |z| < 1, stable; the w-plane roots of eq. (8) have real part -1
+    poles = sp.Poly(chi.subs(g, sp.Rational(1, 2) / T), z).nroots()
+    assert all(sp.re(p) > 0 and abs(p) < 1 for p in poles)
+    for w0 in EQUATIONS["9"]:
+        assert sp.re(w0.subs(g, sp.Rational(1, 2) / T)) == -1
+
+
+def test_steady_state_gain_of_eq4_is_one_for_every_g():
+    # section 3's "定常ゲイン" (steady-state gain) is not what is entered: it is 1 for every g
+    assert sp.simplify(EQUATIONS["4"].subs(z, 1)) == 1
