@@ -41,6 +41,7 @@ from __future__ import annotations
 import argparse
 import copy
 import datetime as dt
+import json
 import os
 import re
 import shutil
@@ -415,6 +416,27 @@ def compile_pdf(source: Path, stamp: int) -> tuple[bytes, int]:
     return pdf, len(re.findall(rb"/Type\s*/Page(?![s\w])", pdf))
 
 
+TIMINGS = "timings.json"  # in <out>/executed/: each notebook's last execution time
+
+
+def _load_timings(exec_dir: Path) -> dict:
+    """The last build's execution times (for scheduling only; never affects a PDF)."""
+    try:
+        data = json.loads((exec_dir / TIMINGS).read_text(encoding="utf-8"))
+    except (OSError, ValueError):
+        return {}
+    if not isinstance(data, dict):
+        return {}
+    return {k: float(v) for k, v in data.items() if isinstance(v, (int, float))}
+
+
+def _save_timings(exec_dir: Path, timings: dict) -> None:
+    exec_dir.mkdir(parents=True, exist_ok=True)
+    write_bytes_atomically(
+        exec_dir / TIMINGS, json.dumps(timings, indent=1, sort_keys=True).encode("utf-8")
+    )
+
+
 def _parse(argv):
     p = argparse.ArgumentParser(
         prog="python tools/build_handouts.py", description=__doc__.split("\n\n")[0]
@@ -429,7 +451,7 @@ def _parse(argv):
     p.add_argument(
         "--stored", action="store_true", help="do not execute; typeset the stored outputs"
     )
-    p.add_argument("--jobs", type=int, default=2, help="notebooks executed in parallel (default 2)")
+    p.add_argument("--jobs", type=int, default=3, help="notebooks executed in parallel (default 3)")
     p.add_argument(
         "--timeout",
         type=run_notebooks.positive_int,
@@ -546,35 +568,45 @@ def _build(args, paths: list[Path], out: Path) -> int:
         pdf, pages = compile_pdf(single, stamp)
         return body, pdf, pages
 
+    def work(path: Path, nb):
+        """Execute (unless --stored) and typeset every edition, in a worker thread."""
+        printable, seconds = execute(path, nb)
+        t0 = time.perf_counter()
+        done = {e.name: typeset(path, printable, e) for e in EDITIONS}
+        if is_exercises(path):
+            done[WITH_SOLUTIONS.name] = typeset(path, printable, WITH_SOLUTIONS)
+        return seconds, done, time.perf_counter() - t0
+
     bodies: dict[str, list[Path]] = {e.name: [] for e in EDITIONS}
+    timings = _load_timings(exec_dir)
     with ThreadPoolExecutor(max_workers=args.jobs) as pool:
-        futures = [pool.submit(execute, p, nb) for p, nb in zip(paths, notebooks)]
-        for i, (path, future) in enumerate(zip(paths, futures), start=1):
+        # the slowest notebooks (by the last build's times) start first
+        order = sorted(range(n), key=lambda j: -timings.get(paths[j].name, 0.0))
+        futures = {j: pool.submit(work, paths[j], notebooks[j]) for j in order}
+        for i, path in enumerate(paths, start=1):
             try:
-                printable, seconds = future.result()
-                t0 = time.perf_counter()
-                pages = {}
-                for edition in EDITIONS:
-                    body, pdf, pages[edition.name] = typeset(path, printable, edition)
-                    folder = out / edition.folder
-                    write_bytes_atomically(folder / f"{path.stem}.pdf", pdf)
-                    bodies[edition.name].append(body)
-                    if edition is STUDENT and is_exercises(path):
-                        write_bytes_atomically(out / EXERCISES, pdf)
-                if is_exercises(path):
-                    _, pdf, pages["solutions"] = typeset(path, printable, WITH_SOLUTIONS)
-                    write_bytes_atomically(out / SOLUTIONS, pdf)
+                seconds, done, typeset_seconds = futures[i - 1].result()
             except (run_notebooks.NotebookError, run_notebooks.BadNotebook, BuildError) as exc:
-                for f in futures:
+                for f in futures.values():
                     f.cancel()
                 return _fail(out, f"[{i}/{n}] {path.name}", path.stem, exc)
+            timings[path.name] = seconds
+            for edition in EDITIONS:
+                body, pdf, _ = done[edition.name]
+                write_bytes_atomically(out / edition.folder / f"{path.stem}.pdf", pdf)
+                bodies[edition.name].append(body)
+            if is_exercises(path):
+                write_bytes_atomically(out / EXERCISES, done[STUDENT.name][1])
+                write_bytes_atomically(out / SOLUTIONS, done[WITH_SOLUTIONS.name][1])
             ran = "stored outputs" if args.stored else f"executed {seconds:.1f} s"
-            counts = ", ".join(f"{k} {v}" for k, v in pages.items())
+            counts = ", ".join(f"{k} {v[2]}" for k, v in done.items())
             print(
-                f"[{i}/{n}] {path.name}: {ran}, typeset {time.perf_counter() - t0:.2f} s, "
+                f"[{i}/{n}] {path.name}: {ran}, typeset {typeset_seconds:.2f} s, "
                 f"pages: {counts} -> {_show(out / f'{path.stem}.pdf')}",
                 flush=True,
             )
+    if not args.stored:
+        _save_timings(exec_dir, timings)
     if not args.no_combined and n > 1:
         for edition in EDITIONS:
             combined = typ_dir / edition.name / "combined.main.typ"
