@@ -208,6 +208,27 @@ end
 
 local cell_index = 0
 
+-- A code cell tagged "eq-N" (e.g. "eq-2.3") numbers the first displayed
+-- equation among its outputs (N): derived results shown by SymPy carry
+-- equation numbers like the ones written in Markdown with \tag{N}.
+local function number_output_equation(div)
+  local tags = div.attributes["tags"] or ""
+  local number = tags:match('"eq%-([%w%.]+)"')
+  if not number then
+    return
+  end
+  local done = false
+  div.content = pandoc.walk_block(pandoc.Div(div.content), {
+    Math = function(m)
+      if done or m.mathtype ~= "DisplayMath" then
+        return nil
+      end
+      done = true
+      return pandoc.Math("DisplayMath", m.text .. " \\tag{" .. number .. "}")
+    end,
+  }).content
+end
+
 -- A Markdown cell that opens with a heading containing "まとめ" is the
 -- notebook's summary: typeset as one box, never split across pages.  A
 -- cell whose last paragraph ends with a colon introduces what follows (a
@@ -244,6 +265,7 @@ function Div(div)
     div = safe_cell(div, cell_index)
   end
   if div.classes:includes("cell") and div.classes:includes("code") then
+    number_output_equation(div)
     if has_tag(div, "hide-input") then
       local kept = {}
       for _, block in ipairs(div.content) do

@@ -153,7 +153,17 @@ def test_inline_code_stays_inline(handouts):
 
 def test_equation_numbers_and_math(handouts):
     text = text_of(handouts / "01_pulse_transfer_function.pdf")
-    assert "(1)" in text and "(2)" in text
+    assert "(1.1)" in text and "(1.5)" in text and "report's eq. (4)" in text
+    for name, numbers in (
+        ("02_stability", ("(2.1)", "(2.3)", "(2.5)")),
+        ("03_step_response", ("(3.1)", "(3.2)", "(3.3)", "(3.5)")),
+        ("04_experiment", ("(4.1)", "(4.2)")),
+        ("05_errata", ("(5.1)", "(5.13)")),
+    ):
+        shown = text_of(handouts / f"{name}.pdf")
+        assert all(n in shown for n in numbers), name
+    combined = "".join(text_of(handouts / "servo-z_handouts.pdf").split())
+    assert "用語集" in combined and "まとめ" in combined
 
 
 def test_two_builds_are_identical(handouts, tmp_path):

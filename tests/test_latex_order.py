@@ -1,0 +1,45 @@
+"""Conventional order in displayed results (issue 13): descending powers of the variable."""
+
+import re
+
+import pytest
+import sympy as sp
+from hypothesis import given
+from hypothesis import strategies as st
+
+from derivations.presentation.latex import polynomial_latex, rational_latex
+
+z, a = sp.symbols("z a")
+g, T = sp.symbols("g T", positive=True)
+
+
+@pytest.mark.parametrize(
+    "expr, expected",
+    [
+        (T * g + z**2 - z, "z^{2} - z + T g"),
+        (z**3 - z**2 + g * T, "z^{3} - z^{2} + T g"),
+        (-(z**2) + 1, "- z^{2} + 1"),
+        (z * (1 - g) + 2, r"- \left(g - 1\right) z + 2"),
+        (sp.Integer(0) * z, "0"),
+    ],
+)
+def test_polynomial_latex(expr, expected):
+    assert polynomial_latex(expr, z) == expected
+
+
+def test_rational_latex_keeps_factors_in_order():
+    assert rational_latex(T * g / (T * g + z**2 - z), z) == r"\frac{T g}{z^{2} - z + T g}"
+    assert rational_latex(T / (z * (z - 1)), z) == r"\frac{T}{z \left(z - 1\right)}"
+    assert rational_latex(1 / ((z - 1) * (-a + z)), z).endswith(
+        r"{\left(z - 1\right) \left(z - a\right)}"
+    )
+
+
+@given(st.lists(st.integers(-5, 5), min_size=2, max_size=6))
+def test_powers_come_in_descending_order(coeffs):
+    expr = sum(c * z**i for i, c in enumerate(coeffs))
+    text = polynomial_latex(expr, z)
+    powers = [int(p) if p else 1 for p in re.findall(r"z(?:\^\{(\d+)\})?", text)]
+    nonzero = sorted((i for i, c in enumerate(coeffs) if c and i > 0), reverse=True)
+    assert powers == nonzero
+    assert text.count("+") + text.count("-") >= sum(1 for c in coeffs if c) - 1
