@@ -167,7 +167,7 @@ ERRATA = (
     Erratum(
         "E5",
         "§5.2, report eq. (11)",
-        r"\frac{2\sqrt{1 - 4gT} - 2 + 8gT}{z + 1 + \sqrt{1 + 4gT}} + \frac{4gT}{z}",
+        r"rgT \left( \frac{2\sqrt{1 - 4gT} + 2 - 8gT}{z + 1 + \sqrt{1 - 4gT}} - \frac{2\sqrt{1 - 4gT} - 2 + 8gT}{z + 1 + \sqrt{1 + 4gT}} + \frac{4gT}{z} \right)",
         "residue $r$ at $z = 0$, poles $p_{1,2}$",
         "eq. (5.5)",
         "wrong result",
