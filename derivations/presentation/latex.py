@@ -48,6 +48,8 @@ def polynomial_latex(expr, var) -> str:
     parts = []
     for (power,), c in poly.terms():
         sign, text = _coefficient(c)
+        if power == 0 and text.startswith(r"\left("):
+            text = text[len(r"\left(") : -len(r"\right)")]  # a constant term needs no parentheses
         monomial = (
             "" if power == 0 else (sp.latex(var) if power == 1 else f"{sp.latex(var)}^{{{power}}}")
         )
