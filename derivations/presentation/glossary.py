@@ -38,6 +38,11 @@ GLOSSARY = (
     Term("零次ホールド", "れいじホールド", "zero-order hold (ZOH)", "", 1),
     Term("パルス伝達関数", "パルスでんたつかんすう", "pulse transfer function", "G(z)", 1),
     Term("計算時間遅れ", "けいさんじかんおくれ", "computation delay", "d", 1),
+    Term("目標角度", "もくひょうかくど", "target angle (reference)", "\\theta_d", 1),
+    Term("制御偏差", "せいぎょへんさ", "control error", "e(k)", 1),
+    Term("制御入力", "せいぎょにゅうりょく", "control input", "u(k)", 1),
+    Term("閉ループ", "へいループ", "closed loop", "H(z)", 1),
+    Term("差分方程式", "さぶんほうていしき", "difference equation", "", 1),
     Term("特性方程式", "とくせいほうていしき", "characteristic equation", "P(z) = 0", 2),
     Term("極", "きょく", "pole", "p", 2),
     Term("ジュリーの安定判別", "ジュリーのあんていはんべつ", "Jury stability test", "", 2),
@@ -45,6 +50,10 @@ GLOSSARY = (
     Term(
         "フルビッツの安定判別", "フルビッツのあんていはんべつ", "Hurwitz stability criterion", "", 2
     ),
+    Term("ラウス表", "ラウスひょう", "Routh array", "", 2),
+    Term("フルビッツ行列式", "フルビッツぎょうれつしき", "Hurwitz determinant", "\\Delta_i", 2),
+    Term("根軌跡", "こんきせき", "root locus", "", 2),
+    Term("安定領域", "あんていりょういき", "stability region (g, T)", "", 2),
     Term("逆z変換", "ぎゃくゼットへんかん", "inverse z-transform", "\\mathcal{Z}^{-1}", 3),
     Term("過減衰", "かげんすい", "overdamped", "0 < gT < 1/4", 3),
     Term("臨界減衰", "りんかいげんすい", "critically damped", "gT = 1/4", 3),
@@ -57,6 +66,8 @@ GLOSSARY = (
     Term("定常偏差", "ていじょうへんさ", "steady-state error", "", 3),
     Term("飽和", "ほうわ", "saturation", "", 4),
     Term("リミットサイクル", "", "limit cycle", "", 4),
+    Term("実効ループゲイン", "じっこうループゲイン", "effective loop gain", "g K_c K_m", 4),
+    Term("時定数", "じていすう", "time constant", "\\tau", 7),
 )
 
 
