@@ -1,7 +1,7 @@
 """The cases of issue 11 ("tried as a new user would"), each with its verified value.
 
 References share no code with the library: the power-series recursion of
-Y(z) in mpmath, and the largest root modulus from ``mpmath.polyroots`` just
+Y(z) in mpmath (``test_real_plants.series_reference``, shared by the issue-11 tests), and the largest root modulus from ``mpmath.polyroots`` just
 inside and just outside each stable-gain bound.
 """
 
@@ -9,6 +9,7 @@ import mpmath
 import pytest
 import sympy as sp
 from conftest import T, g, k, s, z
+from test_real_plants import series_reference
 
 from derivations import (
     UnitCircleRootError,
@@ -30,27 +31,9 @@ from derivations import (
 K, tau = sp.symbols("K tau", positive=True)
 
 
-def recursion(F, n, dps=50):
-    """f(0..n-1) of F(z) = sum f(k) z^-k by long division, in mpmath."""
-    num, den = sp.fraction(sp.cancel(sp.together(F)))
-    with mpmath.workdps(dps):
-        a = [mpmath.mpmathify(sp.N(c, dps + 10)) for c in sp.Poly(den, z).all_coeffs()]
-        nd = len(a) - 1
-        b = [mpmath.mpc(0)] * (nd + 1)
-        for (i,), c in sp.Poly(num, z).terms():
-            b[nd - i] = mpmath.mpmathify(sp.N(c, dps + 10))
-        out = []
-        for m in range(n):
-            acc = (b[m] if m < len(b) else 0) - sum(
-                a[j] * out[m - j] for j in range(1, min(m, nd) + 1)
-            )
-            out.append(acc / a[0])
-    return out
-
-
 def max_error(f, F, n=30):
     with mpmath.workdps(50):
-        ref = recursion(F, n)
+        ref = series_reference(F, z, n)
         values = evaluate_sequence(f, k, range(n), dps=40)
         return max(
             abs(
