@@ -24,6 +24,7 @@ arithmetic and answers only when the enclosure excludes zero.
 
 from __future__ import annotations
 
+from contextlib import contextmanager
 from dataclasses import dataclass, field
 
 import mpmath
@@ -276,6 +277,18 @@ def _restore(expr, values):
 # -- certified signs ---------------------------------------------------------------
 
 
+@contextmanager
+def interval_precision(bits: int):
+    """mpmath's interval context at ``bits`` of precision for the block, restored after."""
+    iv = mpmath.iv
+    saved = iv.prec
+    iv.prec = bits
+    try:
+        yield iv
+    finally:
+        iv.prec = saved
+
+
 class _Unsupported(Exception):
     pass
 
@@ -345,11 +358,9 @@ def certified_sign(expr) -> int | None:
         return None
     bits = _START_BITS
     while bits <= _MAX_BITS:
-        iv = mpmath.iv
-        saved = iv.prec
         try:
-            iv.prec = bits
-            enclosure = _interval(expr, iv)
+            with interval_precision(bits) as iv:
+                enclosure = _interval(expr, iv)
             if enclosure.a > 0:
                 return 1
             if enclosure.b < 0:
@@ -358,8 +369,6 @@ def certified_sign(expr) -> int | None:
             return _guarded_sign(expr, bits)
         except (ZeroDivisionError, ValueError):
             pass
-        finally:
-            iv.prec = saved
         bits *= 2
     return 0 if sp.simplify(expr) == 0 else None
 
@@ -380,29 +389,25 @@ def certified_polynomial_signs(coefficients, points) -> list[int | None]:
     points = [sp.Rational(p) for p in points]
     signs: list[int | None] = [None] * len(points)
     bits = _START_BITS
-    iv = mpmath.iv
     while bits <= _MAX_BITS and None in signs:
-        saved = iv.prec
         try:
-            iv.prec = bits
-            enclosed = [_interval(c, iv) for c in coefficients]
-            for i, point in enumerate(points):
-                if signs[i] is not None:
-                    continue
-                x = iv.mpf(int(point.p)) / iv.mpf(int(point.q))
-                value = iv.mpf(0)
-                for c in enclosed:
-                    value = value * x + c
-                if value.a > 0:
-                    signs[i] = 1
-                elif value.b < 0:
-                    signs[i] = -1
+            with interval_precision(bits) as iv:
+                enclosed = [_interval(c, iv) for c in coefficients]
+                for i, point in enumerate(points):
+                    if signs[i] is not None:
+                        continue
+                    x = iv.mpf(int(point.p)) / iv.mpf(int(point.q))
+                    value = iv.mpf(0)
+                    for c in enclosed:
+                        value = value * x + c
+                    if value.a > 0:
+                        signs[i] = 1
+                    elif value.b < 0:
+                        signs[i] = -1
         except _Unsupported:
             return signs
         except (ZeroDivisionError, ValueError):
             pass
-        finally:
-            iv.prec = saved
         bits *= 2
     return signs
 

@@ -21,7 +21,7 @@ from __future__ import annotations
 import mpmath
 import sympy as sp
 
-from ._constants import _interval, _Unsupported
+from ._constants import _interval, _Unsupported, interval_precision
 
 __all__ = ["certified_simple_roots"]
 
@@ -43,45 +43,44 @@ def _point(x, iv):
 
 
 def _proved(coefficients, bits) -> bool:
-    iv, mp = mpmath.iv, mpmath.mp
-    saved_iv, saved_mp = iv.prec, mp.prec
     try:
-        iv.prec = mp.prec = bits
-        values = [sp.N(c, int(bits * 0.30103) + 10) for c in coefficients]
-        roots = mpmath.polyroots(
-            [mpmath.mpmathify(v) for v in values], maxsteps=200, extraprec=bits
-        )
-        roots = [mpmath.mpc(r) for r in roots]
-        enclosed = [_interval(c, iv) for c in coefficients]
-        n = len(roots)
-        points = [_point(r, iv) for r in roots]
-        lead = abs(enclosed[0])
-        if lead.a <= 0:
-            return False
-        radii = []
-        for i, x in enumerate(points):
-            value = (iv.mpf(0), iv.mpf(0))
-            for a in enclosed:  # Horner
-                value = _mul(value, x)
-                value = (value[0] + a, value[1])
-            product = (iv.mpf(1), iv.mpf(0))
-            for j, y in enumerate(points):
-                if j != i:
-                    product = _mul(product, (x[0] - y[0], x[1] - y[1]))
-            spread = _abs_bounds(product, iv)
-            if spread.a <= 0:
-                return False
-            radii.append(n * _abs_bounds(value, iv).b / (lead.a * spread.a))
-        for i in range(n):
-            for j in range(i + 1, n):
-                gap = _abs_bounds((points[i][0] - points[j][0], points[i][1] - points[j][1]), iv)
-                if not gap.a > radii[i] + radii[j]:
-                    return False
-        return True
+        with interval_precision(bits) as iv, mpmath.workprec(bits):
+            return _separated(coefficients, bits, iv)
     except (_Unsupported, ZeroDivisionError, ValueError, mpmath.libmp.NoConvergence):
         return False
-    finally:
-        iv.prec, mp.prec = saved_iv, saved_mp
+
+
+def _separated(coefficients, bits, iv) -> bool:
+    """Smith's discs around the roots at ``bits`` are pairwise disjoint (see module doc)."""
+    values = [sp.N(c, int(bits * 0.30103) + 10) for c in coefficients]
+    roots = mpmath.polyroots([mpmath.mpmathify(v) for v in values], maxsteps=200, extraprec=bits)
+    roots = [mpmath.mpc(r) for r in roots]
+    enclosed = [_interval(c, iv) for c in coefficients]
+    n = len(roots)
+    points = [_point(r, iv) for r in roots]
+    lead = abs(enclosed[0])
+    if lead.a <= 0:
+        return False
+    radii = []
+    for i, x in enumerate(points):
+        value = (iv.mpf(0), iv.mpf(0))
+        for a in enclosed:  # Horner
+            value = _mul(value, x)
+            value = (value[0] + a, value[1])
+        product = (iv.mpf(1), iv.mpf(0))
+        for j, y in enumerate(points):
+            if j != i:
+                product = _mul(product, (x[0] - y[0], x[1] - y[1]))
+        spread = _abs_bounds(product, iv)
+        if spread.a <= 0:
+            return False
+        radii.append(n * _abs_bounds(value, iv).b / (lead.a * spread.a))
+    for i in range(n):
+        for j in range(i + 1, n):
+            gap = _abs_bounds((points[i][0] - points[j][0], points[i][1] - points[j][1]), iv)
+            if not gap.a > radii[i] + radii[j]:
+                return False
+    return True
 
 
 def certified_simple_roots(coefficients) -> bool:

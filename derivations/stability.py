@@ -30,6 +30,7 @@ from ._constants import (
     abstract_constants,
     certified_polynomial_signs,
     certified_sign,
+    interval_precision,
 )
 from ._symbolic_stability import symbolic_stable_set
 from .bilinear import bilinear
@@ -115,12 +116,9 @@ def _interval_schur(coeffs: list[sp.Expr]) -> bool | None:
     doubled from 128 up to 2048 bits; None if still undecided (a root
     within about 10^-600 of the circle) or if a constant cannot be enclosed.
     """
-    iv = mpmath.iv
-    saved = iv.prec
     bits = 128
-    try:
-        while bits <= 2048:
-            iv.prec = bits
+    while bits <= 2048:
+        with interval_precision(bits) as iv:
             try:
                 a = [_interval(c, iv) for c in coeffs]
             except _Unsupported:
@@ -137,11 +135,9 @@ def _interval_schur(coeffs: list[sp.Expr]) -> bool | None:
                     break
                 lead, last = a[0], a[-1]
                 a = [lead * x - last * y for x, y in zip(a, reversed(a))][:-1]
-            if decided:
-                return True
-            bits *= 2
-    finally:
-        iv.prec = saved
+        if decided:
+            return True
+        bits *= 2
     return None
 
 
