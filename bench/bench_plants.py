@@ -187,7 +187,7 @@ def main() -> int:
         "|---|---|---|---|---|---|",
     ]
     for name, G, Tv, d in LOOPS:
-        Gz = zoh_discretize(G if "K/" not in name else G, s, z, Tv, delay=d)
+        Gz = zoh_discretize(G, s, z, Tv, delay=d)
         gain = sp.Rational(1, 2) if name.startswith("K/") else 1
         H = closed_loop(gain, Gz, z)
         t_step, y = timed(lambda H=H: step_response(H, z, k))

@@ -44,14 +44,10 @@ def _leading_factor(poly: sp.Poly, consts) -> sp.Expr:
     polynomial in the gain into a rational function of it; dividing by a
     transcendental constant would only make the coefficients longer.
     """
-    lc = poly.LC()
-    if lc.free_symbols & consts.symbols:
+    lc = poly.LC()  # never zero: the leading coefficient of a Poly
+    if lc.free_symbols & consts.symbols or any(isinstance(f, sp.Add) for f in sp.Mul.make_args(lc)):
         return sp.S.One
-    if lc.is_Rational and lc != 0:
-        return lc
-    if all(not isinstance(f, sp.Add) for f in sp.Mul.make_args(lc)):
-        return lc
-    return sp.S.One
+    return lc
 
 
 def characteristic_polynomial(C, G, z):
