@@ -30,6 +30,8 @@ from dataclasses import dataclass, field
 import mpmath
 import sympy as sp
 
+from ._checks import as_expr
+
 __all__ = ["Constants", "abstract_constants", "certified_sign"]
 
 #: precision (bits) of the first interval evaluation; doubled up to _MAX_BITS
@@ -385,7 +387,7 @@ def certified_polynomial_signs(coefficients, points) -> list[int | None]:
     >>> certified_polynomial_signs([1, 0, -sp.exp(-1)], [sp.Rational(3, 5), 1])
     [-1, 1]
     """
-    coefficients = [sp.sympify(c) for c in coefficients]
+    coefficients = [as_expr(c, f"coefficients[{i}]") for i, c in enumerate(coefficients)]
     points = [sp.Rational(p) for p in points]
     signs: list[int | None] = [None] * len(points)
     bits = _START_BITS

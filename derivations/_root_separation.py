@@ -21,6 +21,7 @@ from __future__ import annotations
 import mpmath
 import sympy as sp
 
+from ._checks import as_expr
 from ._constants import _interval, _Unsupported, interval_precision
 
 __all__ = ["certified_simple_roots"]
@@ -97,7 +98,7 @@ def certified_simple_roots(coefficients) -> bool:
     >>> certified_simple_roots([1, -2, 1])                         # (z - 1)^2
     False
     """
-    coefficients = [sp.sympify(c) for c in coefficients]
+    coefficients = [as_expr(c, f"coefficients[{i}]") for i, c in enumerate(coefficients)]
     if len(coefficients) < 3:
         return len(coefficients) == 2 and coefficients[0] != 0
     if any(c.free_symbols or c.has(sp.I) for c in coefficients):

@@ -29,6 +29,19 @@ __all__ = [
 ]
 
 
+def _pole(value) -> complex:
+    """A pole as a Python complex: numbers (Python, numpy, SymPy) only, never strings."""
+    if isinstance(value, (str, bytes, bool)) or value is None:
+        raise TypeError(f"pole must be a number, got {type(value).__name__}: {value!r}")
+    try:
+        p = complex(value)
+    except (TypeError, ValueError):
+        raise TypeError(f"pole must be a number, got {type(value).__name__}: {value!r}") from None
+    if not (math.isfinite(p.real) and math.isfinite(p.imag)):
+        raise ValueError(f"pole must be finite, got {value!r}")
+    return p
+
+
 def continuous_equivalent(pole, T) -> complex:
     """The continuous pole ``s = ln(p) / T`` of a z-plane pole ``p`` (principal branch).
 
@@ -38,7 +51,7 @@ def continuous_equivalent(pole, T) -> complex:
     T = _checks.finite_real(T, "T")
     if T <= 0:
         raise ValueError(f"T must be positive, got {T}")
-    p = complex(pole)
+    p = _pole(pole)
     if p == 0:
         raise ValueError("a pole at z = 0 has no continuous equivalent (s = -infinity)")
     return cmath.log(p) / T

@@ -98,6 +98,9 @@ def unified_step_differences(g, T, k) -> dict[str, sp.Expr]:
     >>> unified_step_differences(g, T, k)
     {'gT > 1/4': 0, 'gT < 1/4': 0, 'gT = 1/4': 0}
     """
+    g = _checks.as_symbol(g, "g")
+    T = _checks.as_symbol(T, "T")
+    k = _checks.as_symbol(k, "k")
     from .closed_loop import closed_loop  # noqa: PLC0415  (the pipeline under test)
     from .step import step_response  # noqa: PLC0415
 

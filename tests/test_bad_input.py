@@ -308,3 +308,13 @@ def test_is_schur_stable_bad_input(coefficients, error, message):
 def test_core_functions_name_the_bad_argument(call, error, message):
     with pytest.raises(error, match=message):
         call()
+
+
+def test_the_internal_certifiers_never_read_strings():
+    from derivations._constants import certified_polynomial_signs
+    from derivations._root_separation import certified_simple_roots
+
+    with pytest.raises(TypeError, match=r"coefficients\[0\].*not the string"):
+        certified_simple_roots(["1", "2", "1"])
+    with pytest.raises(TypeError, match=r"coefficients\[0\].*not the string"):
+        certified_polynomial_signs(["1"], [1])

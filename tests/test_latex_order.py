@@ -43,3 +43,17 @@ def test_powers_come_in_descending_order(coeffs):
     nonzero = sorted((i for i, c in enumerate(coeffs) if c and i > 0), reverse=True)
     assert powers == nonzero
     assert text.count("+") + text.count("-") >= sum(1 for c in coeffs if c) - 1
+
+
+@pytest.mark.parametrize(
+    "call, error, message",
+    [
+        (lambda: polynomial_latex("z**2", z), TypeError, "not the string"),
+        (lambda: polynomial_latex(1 / z, z), ValueError, "not a polynomial in z"),
+        (lambda: polynomial_latex(z**2, "z"), TypeError, "var must be a SymPy Symbol"),
+        (lambda: rational_latex(sp.sin(z), z), ValueError, "not a rational function of z"),
+    ],
+)
+def test_bad_input(call, error, message):
+    with pytest.raises(error, match=message):
+        call()

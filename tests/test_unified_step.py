@@ -92,6 +92,10 @@ def test_report_loop_polar_matches_the_poles():
         (lambda: unified_step_values(-1, 3), ValueError, "x = gT must be a positive"),
         (lambda: unified_step_values(0.3, -1), TypeError, "n must be"),
         (lambda: unified_step("x", k), TypeError, "string"),
+        (lambda: unified_step_differences("g", T, k), TypeError, "g must be a SymPy Symbol"),
+        (lambda: damping_and_natural_frequency("0.5", 0.1), TypeError, "pole must be a number"),
+        (lambda: continuous_equivalent(float("inf"), 0.1), ValueError, "pole must be finite"),
+        (lambda: report_loop_polar(float("nan")), ValueError, "x must be a finite number"),
     ],
 )
 def test_bad_input(call, error, message):

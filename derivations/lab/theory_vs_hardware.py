@@ -56,6 +56,21 @@ def compare_with_theory(runs, model, band: float = 0.05) -> list[Prediction]:
     >>> p.theory.settling_time, p.identified.settling_time, p.measured.settling_time
     (2.7, 1.4, 1.5)
     """
+    from .runs import Run  # noqa: PLC0415
+    from .servo_model import ServoModel  # noqa: PLC0415
+
+    if not isinstance(model, ServoModel):
+        raise TypeError(
+            f"model must be a ServoModel (identify(runs).model), got {type(model).__name__}"
+        )
+    if isinstance(runs, (str, bytes)) or not hasattr(runs, "__iter__"):
+        raise TypeError(f"runs must be a list of Run objects, got {type(runs).__name__}")
+    runs = list(runs)
+    bad = [i for i, r in enumerate(runs) if not isinstance(r, Run)]
+    if bad:
+        raise TypeError(
+            f"runs[{bad[0]}] must be a Run (load_run or bundled_runs), got {type(runs[bad[0]]).__name__}"
+        )
     out = []
     for run in runs:
         x_theory = run.gain * run.period
@@ -88,6 +103,10 @@ def spread_of_per_run_estimates(estimates: dict, name: str) -> dict:
     >>> len(s["values"]), s["ratio"] > 10
     (5, True)
     """
+    if not isinstance(estimates, dict):
+        raise TypeError(
+            f"estimates must be the dict Identification.estimates, got {type(estimates).__name__}"
+        )
     prefix = f"{name}["
     per_run = {k[len(prefix) : -1]: e for k, e in estimates.items() if k.startswith(prefix)}
     if len(per_run) < 2:

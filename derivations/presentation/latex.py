@@ -44,7 +44,10 @@ def polynomial_latex(expr, var) -> str:
     '2 z^{2} - \\\\left(g + 1\\\\right) z'
     """
     var = as_symbol(var, "var")
-    poly = sp.Poly(as_expr(expr, "expr"), var)
+    expr = sp.expand(as_expr(expr, "expr"))
+    if not expr.is_polynomial(var):
+        raise ValueError(f"expr = {expr} is not a polynomial in {var}")
+    poly = sp.Poly(expr, var)
     parts = []
     for (power,), c in poly.terms():
         sign, text = _coefficient(c)
@@ -83,7 +86,10 @@ def _factor_latex(expr, var) -> str:
 def rational_latex(expr, var) -> str:
     """``N/D`` with numerator and denominator (or each of its factors) in descending powers."""
     var = as_symbol(var, "var")
-    num, den = sp.fraction(as_expr(expr, "expr"))
+    expr = as_expr(expr, "expr")
+    if not expr.is_rational_function(var):
+        raise ValueError(f"expr = {expr} is not a rational function of {var}")
+    num, den = sp.fraction(expr)
     top = _factor_latex(num, var)
     if den == 1:
         return top

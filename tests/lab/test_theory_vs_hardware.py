@@ -42,3 +42,22 @@ def test_per_run_spread_of_the_motor_constant(fitted):
 def test_too_few_per_run_estimates():
     with pytest.raises(ValueError, match="at least two per-run estimates of motor_rate"):
         spread_of_per_run_estimates({}, "motor_rate")
+
+
+@pytest.mark.parametrize(
+    "args, message",
+    [
+        (lambda runs, model: (None, model), "runs must be a list of Run objects"),
+        (lambda runs, model: ([1, 2], model), r"runs\[0\] must be a Run"),
+        (lambda runs, model: (runs, "model"), "model must be a ServoModel"),
+    ],
+)
+def test_compare_refuses_what_is_not_a_run_or_a_model(fitted, args, message):
+    runs, ident = fitted
+    with pytest.raises(TypeError, match=message):
+        compare_with_theory(*args(runs, ident.model))
+
+
+def test_spread_needs_the_estimates_dict():
+    with pytest.raises(TypeError, match="estimates must be the dict"):
+        spread_of_per_run_estimates("abc", "motor_rate")
