@@ -1,12 +1,18 @@
 // servo-z handouts: page, fonts and title block shared by every PDF.
 // Fonts: Libertinus Serif, New Computer Modern Math and DejaVu Sans Mono
 // are built into typst; IPAexGothic (Japanese) comes from the
-// matplotlib-fontja wheel.  System fonts are ignored, so every machine
-// typesets the same bytes.
+// matplotlib-fontja wheel and IPAex Mincho (Japanese body text of the ja
+// edition) from handouts/fonts/.  System fonts are ignored, so every
+// machine typesets the same bytes.
+// The words of the title block come from the builder (`words`), in the
+// edition's language (notebooks/locale/ja/_handouts.po for Japanese).
 
 #let course = "制御工学実験 II"
-#let experiment = "サーボモータのディジタル制御 — Digital control of a servo motor"
-#let licence = "Text and figures: CC BY 4.0 · code: BSD-3-Clause · report data anonymised"
+#let english = (
+  experiment: "サーボモータのディジタル制御 — Digital control of a servo motor",
+  handout: "Handout (講義資料)",
+  licence: "Text and figures: CC BY 4.0 · code: BSD-3-Clause · report data anonymised",
+)
 
 // pandoc's Typst writer emits #horizontalrule for "---"
 #let horizontalrule = line(length: 100%, stroke: 0.5pt + luma(160))
@@ -19,12 +25,12 @@
   } else { body }
 })
 
-#let title-block(title: none, version: "", date: "") = {
+#let title-block(title: none, version: "", date: "", words: english) = {
   block(width: 100%, inset: (bottom: 6pt), stroke: (bottom: 0.8pt + luma(80)))[
     #set text(9pt)
-    #grid(columns: (1fr, auto), [#course ・ #experiment], [servo-z #version])
+    #grid(columns: (1fr, auto), [#course ・ #words.experiment], [servo-z #version])
     #v(-4pt)
-    #grid(columns: (1fr, auto), text(fill: luma(90))[Handout (講義資料) ・ #licence], text(fill: luma(90))[#date])
+    #grid(columns: (1fr, auto), text(fill: luma(90))[#words.handout ・ #words.licence], text(fill: luma(90))[#date])
   ]
   if title != none {
     v(8pt)
@@ -33,7 +39,7 @@
   }
 }
 
-#let handout(title: none, version: "", date: "", combined: false, body) = {
+#let handout(title: none, version: "", date: "", combined: false, language: "en", body) = {
   set document(title: if title == none { "servo-z handouts" } else { title }, author: "servo-z")
   set page(
     paper: "a4",
@@ -44,7 +50,17 @@
            counter(page).display("1 / 1", both: true))
     },
   )
-  set text(font: ("Libertinus Serif", "IPAexGothic"), size: 10.5pt, lang: "ja")
+  // English edition: Latin in Libertinus, Japanese terms in IPAexGothic.
+  // Japanese edition: Latin in Libertinus, kana and kanji in IPAex Mincho;
+  // headings in Gothic.
+  let body-font = if language == "ja" { ("Libertinus Serif", "IPAexMincho") } else { ("Libertinus Serif", "IPAexGothic") }
+  set text(font: body-font, size: 10.5pt, lang: "ja")
+  // Japanese edition: emphasis in Gothic (Mincho has no bold), and inline
+  // math gets the small space Japanese typesetting puts beside kana
+  show strong: it => if language == "ja" { set text(font: ("Libertinus Serif", "IPAexGothic")); it } else { it }
+  show math.equation.where(block: false): it => if language == "ja" {
+    h(0.18em, weak: true) + it + h(0.18em, weak: true)
+  } else { it }
   set par(justify: true, leading: 0.62em)
   show raw: set text(font: ("DejaVu Sans Mono", "IPAexGothic"), size: 8pt)
   // a source line too long for the page wraps with a hanging indent, so the

@@ -58,13 +58,43 @@ sys.path.insert(0, str(ROOT / "tools"))
 
 import nbformat  # noqa: E402
 import run_notebooks  # noqa: E402
+from translate_notebook import (  # noqa: E402
+    TranslationError,
+    strip_translation_metadata,
+    translate_notebook,
+)
 
 from derivations._atomic import write_bytes_atomically  # noqa: E402
+from derivations.presentation.figure_text import CATALOGS_VARIABLE  # noqa: E402
+from derivations.presentation.i18n import load_catalog  # noqa: E402
 
 HANDOUTS = ROOT / "handouts"
 COMBINED = "servo-z_handouts.pdf"
 EXERCISES = "servo-z_exercises.pdf"  # the exercise notebook without its solutions
 SOLUTIONS = "servo-z_solutions.pdf"  # ... with them, for the lecturer
+LANGUAGES = ("en", "ja")  # "en": the notebooks as written; "ja": from notebooks/locale/ja/*.po
+LOCALE = ROOT / "notebooks" / "locale"  # <locale>/ja/<notebook>.po, one catalog per notebook
+HANDOUT_CATALOG = "_handouts.po"  # in <locale>/ja/: the words below, in Japanese
+
+# The builder's own words: title block (see style.typ), contents, notes on cut outputs.
+WORDS = {
+    "experiment": "サーボモータのディジタル制御 — Digital control of a servo motor",
+    "handout": "Handout (講義資料)",
+    "licence": "Text and figures: CC BY 4.0 · code: BSD-3-Clause · report data anonymised",
+    "title": "servo-z handouts",
+    "contents": "Contents (目次)",
+}
+NOTES = (
+    "… {1} more line (cut for the handout)",
+    "… {1} more lines (cut for the handout)",
+    "… {1} more character (cut for the handout)",
+    "… {1} more characters (cut for the handout)",
+    "… {1} more output (cut for the handout)",
+    "… {1} more outputs (cut for the handout)",
+    "(interactive widget not shown in the PDF)",
+    "(HTML output not shown in the PDF)",
+)
+HANDOUT_TEXTS = (*WORDS.values(), *NOTES)  # what tools/i18n.py puts in HANDOUT_CATALOG
 
 
 @dataclass(frozen=True)
@@ -376,20 +406,25 @@ def _typst_string(text: str) -> str:
     return '"' + text.replace("\\", "\\\\").replace('"', '\\"') + '"'
 
 
-def wrapper(bodies: list[Path], version: str, date: str, combined: bool) -> str:
+def wrapper(
+    bodies: list[Path], version: str, date: str, combined: bool, language: str = "en", words=None
+) -> str:
+    """The Typst main file of one PDF; ``words`` (default :data:`WORDS`) in the edition's language."""
+    words = words or WORDS
+    tb = ", ".join(f"{k}: {_typst_string(words[k])}" for k in ("experiment", "handout", "licence"))
+    common = f"version: {_typst_string(version)}, date: {_typst_string(date)}, words: ({tb})"
     head = (
         f'#import "style.typ": *\n'
         f"#show: handout.with(version: {_typst_string(version)}, date: {_typst_string(date)}, "
-        f"combined: {'true' if combined else 'false'})\n"
+        f"combined: {'true' if combined else 'false'}, language: {_typst_string(language)})\n"
     )
     if combined:
         head += (
-            f"#title-block(title: [servo-z handouts], version: {_typst_string(version)}, "
-            f"date: {_typst_string(date)})\n"
-            "#outline(title: [Contents (目次)], depth: 2)\n"
+            f"#title-block(title: {_typst_string(words['title'])}, {common})\n"
+            f"#outline(title: {_typst_string(words['contents'])}, depth: 2)\n"
         )
     else:
-        head += f"#title-block(version: {_typst_string(version)}, date: {_typst_string(date)})\n"
+        head += f"#title-block({common})\n"
     sep = "#pagebreak(weak: true)\n" if combined else ""
     return head + "".join(f'{sep}#include "{b.name}"\n' for b in bodies)
 
@@ -402,7 +437,7 @@ def compile_pdf(source: Path, stamp: int) -> tuple[bytes, int]:
         pdf, warnings = typst.compile_with_warnings(
             str(source),
             root=str(source.parent),
-            font_paths=[str(font_dir())],
+            font_paths=[str(font_dir()), str(HANDOUTS / "fonts")],
             ignore_system_fonts=True,
             timestamp=stamp,
             pdf_tags=False,
@@ -459,11 +494,42 @@ def _parse(argv):
         help=f"seconds a cell may run (default {run_notebooks.TIMEOUT})",
     )
     p.add_argument(
+        "--lang",
+        default=None,
+        help="languages, comma-separated: en, ja (ja goes to <out>/ja/; default: en,ja when "
+        "every notebook has a catalog in notebooks/locale/ja/ and --stored is not given, else en)",
+    )
+    p.add_argument(
+        "--locale",
+        type=Path,
+        default=LOCALE,
+        help="folder of the catalogs, <locale>/ja/<notebook>.po (default notebooks/locale)",
+    )
+    p.add_argument(
+        "--notebooks-out",
+        type=Path,
+        default=None,
+        help="where the translated notebooks go (default: <out>/../notebooks for the default "
+        "--out, else <out>/notebooks)",
+    )
+    p.add_argument(
         "--no-combined",
         action="store_true",
         help="skip the combined handout (skipped anyway for a single notebook)",
     )
     args = p.parse_args(argv)
+    if args.lang is not None:
+        langs = [x.strip() for x in args.lang.split(",") if x.strip()]
+        if not langs or any(x not in LANGUAGES for x in langs):
+            p.error(f"--lang: expected en, ja or en,ja, got {args.lang!r}")
+        args.lang = [x for x in LANGUAGES if x in langs]
+    if args.notebooks_out is None:
+        default = ROOT / "build" / "handouts"
+        args.notebooks_out = (
+            default.parent / "notebooks"
+            if args.out.resolve() == default
+            else args.out / "notebooks"
+        )
     if args.jobs < 1:
         p.error(f"--jobs must be at least 1, got {args.jobs}")
     if args.out.exists() and not args.out.is_dir():
@@ -481,6 +547,11 @@ def _parse(argv):
             )
     if not paths:
         p.error("no notebooks found in notebooks/")
+    if args.lang is None:
+        # Japanese needs a catalog per notebook, and an execution: the kernels
+        # draw the Japanese figures (stored outputs hold only the English ones)
+        translated = all((args.locale / "ja" / f"{n.stem}.po").is_file() for n in paths)
+        args.lang = list(LANGUAGES) if translated and not args.stored else ["en"]
     return args, paths
 
 
@@ -492,20 +563,25 @@ def _show(path: Path) -> str:
 
 
 def _remove_stale(out: Path, stem: str | None) -> None:
-    """Remove a failed notebook's PDF and intermediate files, and the combined PDF."""
-    names = [COMBINED, f"{CODE.folder}/{COMBINED}", EXERCISES, SOLUTIONS]
-    if stem is not None:
-        names.append(f"executed/{stem}.ipynb")
+    """Remove a failed notebook's PDFs and intermediate files, and the combined PDFs."""
+    names = []
+    for prefix in ("", "ja/"):
+        names += [f"{prefix}{COMBINED}", f"{prefix}{CODE.folder}/{COMBINED}"]
+        names += [f"{prefix}{EXERCISES}", f"{prefix}{SOLUTIONS}"]
+        if stem is None:
+            continue
         for edition in (*EDITIONS, WITH_SOLUTIONS):
             sub = f"{edition.folder}/" if edition.folder else ""
-            typ = f"typst/{edition.name}"
+            typ = f"typst/{prefix}{edition.name}"
             names += [
-                f"{sub}{stem}.pdf",
+                f"{prefix}{sub}{stem}.pdf",
                 f"{typ}/{stem}.ipynb",
                 f"{typ}/{stem}.typ",
                 f"{typ}/{stem}.main.typ",
             ]
             shutil.rmtree(out / typ / "media" / stem, ignore_errors=True)
+    if stem is not None:
+        names.append(f"executed/{stem}.ipynb")
     for name in names:
         path = out / name
         if path.is_file():
@@ -532,8 +608,40 @@ def main(argv=None) -> int:
         return 130
 
 
+def _catalogs(paths: list[Path], langs: list[str], locale: Path) -> dict:
+    """Per notebook, the Japanese catalog (its own entries and the handout's words)."""
+    if "ja" not in langs:
+        return {}
+    found = {}
+    words = locale / "ja" / HANDOUT_CATALOG
+    for path in paths:
+        po = locale / "ja" / f"{path.stem}.po"
+        for needed in (po, words):
+            if not needed.is_file():
+                raise TranslationError(
+                    f"{path.name}: no Japanese catalog {_show(needed)} (run python tools/i18n.py "
+                    "update, then translate it; or build with --lang en)"
+                )
+        try:
+            found[path.name] = load_catalog([po, words], name=po.name)
+        except (OSError, ValueError) as exc:
+            raise TranslationError(
+                f"{po.name}: not a readable PO file: {run_notebooks.one_line(exc)}"
+            ) from None
+    return found
+
+
+def _japanese_words(catalogs: dict) -> dict:
+    catalog = next(iter(catalogs.values()))
+    try:
+        return {k: catalog.static(v) for k, v in WORDS.items()}
+    except KeyError as exc:
+        raise TranslationError(f"{HANDOUT_CATALOG}: {exc}") from None
+
+
 def _build(args, paths: list[Path], out: Path) -> int:
     typ_dir, exec_dir = out / "typst", out / "executed"
+    langs = args.lang
     n = len(paths)
     notebooks = []
     for i, path in enumerate(paths, start=1):  # every file is checked before any runs
@@ -544,40 +652,65 @@ def _build(args, paths: list[Path], out: Path) -> int:
         except run_notebooks.BadNotebook as exc:
             return _fail(out, f"[{i}/{n}] {path.name}", path.stem, exc)
         notebooks.append(nb)
-    for edition in (*EDITIONS, WITH_SOLUTIONS):
-        (typ_dir / edition.name).mkdir(parents=True, exist_ok=True)
-        shutil.copyfile(HANDOUTS / "style.typ", typ_dir / edition.name / "style.typ")
+    try:
+        catalogs = _catalogs(paths, langs, args.locale)
+        words = {"en": WORDS, **({"ja": _japanese_words(catalogs)} if catalogs else {})}
+    except TranslationError as exc:
+        return _fail(out, "translations", None, exc)
+    if catalogs:  # the kernels draw each figure a second time, in Japanese
+        os.environ[CATALOGS_VARIABLE] = os.pathsep.join(
+            str(p) for p in sorted((args.locale / "ja").glob("*.po"))
+        )
+    for lang in langs:
+        for edition in (*EDITIONS, WITH_SOLUTIONS):
+            folder = _typ_folder(typ_dir, lang, edition)
+            folder.mkdir(parents=True, exist_ok=True)
+            shutil.copyfile(HANDOUTS / "style.typ", folder / "style.typ")
     version, date, stamp = version_and_date()
     start = time.perf_counter()
 
     def execute(path: Path, nb):
         t0 = time.perf_counter()
         if args.stored:
-            return nb, 0.0
+            return nb, nb, 0.0
         nb = run_notebooks.execute(path, args.timeout, nb=nb)
         run_notebooks.write_atomically(nb, exec_dir / path.name)
-        return prepare(nb, path.name, stored=False), time.perf_counter() - t0
+        return nb, prepare(nb, path.name, stored=False), time.perf_counter() - t0
 
-    def typeset(path: Path, printable, edition: Edition) -> tuple[Path, bytes, int]:
-        folder = typ_dir / edition.name
+    def typeset(path: Path, printable, edition: Edition, lang: str) -> tuple[Path, bytes, int]:
+        folder = _typ_folder(typ_dir, lang, edition)
         source = folder / path.name  # the printable copy pandoc reads
         run_notebooks.write_atomically(edition_copy(printable, edition), source)
         body = to_typst(source, folder, folder=path.parent)
         single = folder / f"{path.stem}.main.typ"
-        single.write_text(wrapper([body], version, date, combined=False), encoding="utf-8")
+        single.write_text(
+            wrapper([body], version, date, False, lang, words[lang]), encoding="utf-8"
+        )
         pdf, pages = compile_pdf(single, stamp)
         return body, pdf, pages
 
     def work(path: Path, nb):
-        """Execute (unless --stored) and typeset every edition, in a worker thread."""
-        printable, seconds = execute(path, nb)
+        """Execute (unless --stored), translate and typeset every edition, in a worker thread."""
+        executed, printable, seconds = execute(path, nb)
         t0 = time.perf_counter()
-        done = {e.name: typeset(path, printable, e) for e in EDITIONS}
-        if is_exercises(path):
-            done[WITH_SOLUTIONS.name] = typeset(path, printable, WITH_SOLUTIONS)
-        return seconds, done, time.perf_counter() - t0
+        printable_in = {}
+        if "en" in langs:
+            printable_in["en"] = strip_translation_metadata(printable)
+        if "ja" in langs:
+            catalog = catalogs[path.name]
+            printable_in["ja"] = translate_notebook(printable, catalog, path.name)
+            ja_notebook = translate_notebook(executed, catalog, path.name)
+        else:
+            ja_notebook = None
+        done = {}
+        for lang, copy_ in printable_in.items():
+            for e in EDITIONS:
+                done[lang, e.name] = typeset(path, copy_, e, lang)
+            if is_exercises(path):
+                done[lang, WITH_SOLUTIONS.name] = typeset(path, copy_, WITH_SOLUTIONS, lang)
+        return seconds, done, ja_notebook, time.perf_counter() - t0
 
-    bodies: dict[str, list[Path]] = {e.name: [] for e in EDITIONS}
+    bodies: dict = {(lang, e.name): [] for lang in langs for e in EDITIONS}
     timings = _load_timings(exec_dir)
     with ThreadPoolExecutor(max_workers=args.jobs) as pool:
         # the slowest notebooks (by the last build's times) start first
@@ -585,21 +718,34 @@ def _build(args, paths: list[Path], out: Path) -> int:
         futures = {j: pool.submit(work, paths[j], notebooks[j]) for j in order}
         for i, path in enumerate(paths, start=1):
             try:
-                seconds, done, typeset_seconds = futures[i - 1].result()
-            except (run_notebooks.NotebookError, run_notebooks.BadNotebook, BuildError) as exc:
+                seconds, done, ja_notebook, typeset_seconds = futures[i - 1].result()
+            except (
+                run_notebooks.NotebookError,
+                run_notebooks.BadNotebook,
+                BuildError,
+                TranslationError,
+            ) as exc:
                 for f in futures.values():
                     f.cancel()
+                (args.notebooks_out / "ja" / path.name).unlink(missing_ok=True)
                 return _fail(out, f"[{i}/{n}] {path.name}", path.stem, exc)
             timings[path.name] = seconds
-            for edition in EDITIONS:
-                body, pdf, _ = done[edition.name]
-                write_bytes_atomically(out / edition.folder / f"{path.stem}.pdf", pdf)
-                bodies[edition.name].append(body)
-            if is_exercises(path):
-                write_bytes_atomically(out / EXERCISES, done[STUDENT.name][1])
-                write_bytes_atomically(out / SOLUTIONS, done[WITH_SOLUTIONS.name][1])
+            for (lang, edition_name), (body, pdf, _) in done.items():
+                root = out / "ja" if lang == "ja" else out
+                if edition_name == WITH_SOLUTIONS.name:
+                    write_bytes_atomically(root / EXERCISES, done[lang, STUDENT.name][1])
+                    write_bytes_atomically(root / SOLUTIONS, pdf)
+                    continue
+                edition = STUDENT if edition_name == STUDENT.name else CODE
+                write_bytes_atomically(root / edition.folder / f"{path.stem}.pdf", pdf)
+                bodies[lang, edition_name].append(body)
+            if ja_notebook is not None and not args.stored:
+                run_notebooks.write_atomically(ja_notebook, args.notebooks_out / "ja" / path.name)
             ran = "stored outputs" if args.stored else f"executed {seconds:.1f} s"
-            counts = ", ".join(f"{k} {v[2]}" for k, v in done.items())
+            counts = ", ".join(
+                f"{lang} {k} {v[2]}" if len(langs) > 1 else f"{k} {v[2]}"
+                for (lang, k), v in done.items()
+            )
             print(
                 f"[{i}/{n}] {path.name}: {ran}, typeset {typeset_seconds:.2f} s, "
                 f"pages: {counts} -> {_show(out / f'{path.stem}.pdf')}",
@@ -608,22 +754,27 @@ def _build(args, paths: list[Path], out: Path) -> int:
     if not args.stored:
         _save_timings(exec_dir, timings)
     if not args.no_combined and n > 1:
-        for edition in EDITIONS:
-            combined = typ_dir / edition.name / "combined.main.typ"
-            combined.write_text(
-                wrapper(bodies[edition.name], version, date, combined=True), encoding="utf-8"
-            )
-            try:
-                pdf, pages = compile_pdf(combined, stamp)
-            except BuildError as exc:
-                return _fail(out, "combined handout", None, exc)
-            target = out / edition.folder / COMBINED
-            write_bytes_atomically(target, pdf)
-            print(
-                f"combined handout ({edition.name}): {pages} pages -> {_show(target)}", flush=True
-            )
+        for lang in langs:
+            for edition in EDITIONS:
+                combined = _typ_folder(typ_dir, lang, edition) / "combined.main.typ"
+                combined.write_text(
+                    wrapper(bodies[lang, edition.name], version, date, True, lang, words[lang]),
+                    encoding="utf-8",
+                )
+                try:
+                    pdf, pages = compile_pdf(combined, stamp)
+                except BuildError as exc:
+                    return _fail(out, "combined handout", None, exc)
+                target = (out / "ja" if lang == "ja" else out) / edition.folder / COMBINED
+                write_bytes_atomically(target, pdf)
+                label = f"{lang}, {edition.name}" if len(langs) > 1 else edition.name
+                print(f"combined handout ({label}): {pages} pages -> {_show(target)}", flush=True)
     print(f"{n} handout{'s' if n != 1 else ''} in {time.perf_counter() - start:.1f} s")
     return 0
+
+
+def _typ_folder(typ_dir: Path, lang: str, edition: Edition) -> Path:
+    return typ_dir / edition.name if lang == "en" else typ_dir / lang / edition.name
 
 
 if __name__ == "__main__":

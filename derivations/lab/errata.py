@@ -185,7 +185,8 @@ ERRATA = (
         "§5.2, conclusion",
         "また整定時間も短くなる．同様にサンプリング周期  $T$  が大きくなれば立ち上がり時間，"
         "整定時間が短くなる．",
-        "settling is fastest near $gT = 1/3$; its own Table 8 disagrees",
+        "settling is fastest near a loop gain of 1/3: $gT$ in the model, $gK_cK_mT$ on the hardware; "
+        "its own Table 8 disagrees",
         "Table 5.2",
         "wrong claim",
     ),

@@ -56,7 +56,8 @@ def test_one_pdf_per_notebook_and_a_combined_one(handouts):
     pages = {n: len(pypdf.PdfReader(handouts / f"{n}.pdf").pages) for n in NOTEBOOKS}
     assert all(1 <= p <= 12 for p in pages.values()), pages
     combined = pypdf.PdfReader(handouts / "servo-z_handouts.pdf")
-    assert sum(pages.values()) <= len(combined.pages) <= sum(pages.values()) + 3
+    # one title block instead of nine: the combined handout may be a page or two shorter
+    assert sum(pages.values()) - 3 <= len(combined.pages) <= sum(pages.values()) + 3
     assert all(abs(float(page.mediabox.width) - 595.28) < 1 for page in combined.pages)  # A4
     assert all(abs(float(page.mediabox.height) - 841.89) < 1 for page in combined.pages)
 
@@ -148,7 +149,7 @@ def test_hidden_code_is_hidden_and_other_code_shown(handouts):
 
 def test_inline_code_stays_inline(handouts):
     text = " ".join(text_of(handouts / "02_stability.pdf").split())
-    assert "derived exactly by stable_interval for each d" in text
+    assert "eigenvalue-based np.roots as gT sweeps" in text
 
 
 def test_equation_numbers_and_math(handouts):

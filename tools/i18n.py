@@ -1,0 +1,256 @@
+"""Keep the Japanese translation catalogs in step with the English notebooks.
+
+    python tools/i18n.py update     # extract new and changed English text into the catalogs
+    python tools/i18n.py check      # untranslated, fuzzy and malformed entries (exit 1 if any)
+    python tools/i18n.py check notebooks/locale/ja/03_step_response.po   # one catalog
+    python tools/i18n.py stats      # entries per catalog
+
+One catalog per notebook, ``notebooks/locale/ja/<notebook>.po`` (gettext PO,
+read and written with ``polib``; open it in Poedit or any text editor), and
+one for the handout's own words, ``notebooks/locale/ja/_handouts.po``.  An entry is
+keyed by its English source:
+
+* each paragraph of a Markdown cell, verbatim;
+* each sentence, table cell and printed line that code builds, and each
+  text of a figure, as a template whose numbers and math are placeholders
+  ``{1}``, ``{2}``, ... (flag ``python-brace-format``), taken from the
+  notebook's *stored* outputs -- run ``make notebooks`` first after a change
+  to the code.
+
+``update`` keeps every translation whose English is unchanged.  A changed
+English text gets the translation of the most similar vanished one, marked
+``fuzzy`` (the old English kept as ``#| msgid``), so a translator sees what
+changed; a new text gets an empty entry; entries whose English is gone are
+dropped.  The Japanese build refuses fuzzy and empty entries, naming the
+notebook and the text.
+"""
+
+from __future__ import annotations
+
+import argparse
+import difflib
+import re
+import sys
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+sys.path.insert(0, str(ROOT))
+
+import nbformat  # noqa: E402
+import polib  # noqa: E402
+
+from derivations.presentation.glossary import GLOSSARY  # noqa: E402
+from derivations.presentation.i18n import (  # noqa: E402
+    JAPANESE,
+    generated_units,
+    latex_units,
+    needs_translation,
+    paragraphs,
+    placeholders,
+    template_of,
+)
+
+NOTEBOOKS = ROOT / "notebooks"
+LOCALE = NOTEBOOKS / "locale"
+HANDOUT_CATALOG = LOCALE / "ja" / "_handouts.po"
+LANGUAGE = "ja"
+SIMILAR = 0.6  # difflib ratio above which a vanished entry's translation is offered (fuzzy)
+BRACE = "python-brace-format"
+
+
+def _text(value) -> str:
+    return "".join(value) if isinstance(value, list) else (value or "")
+
+
+def notebook_units(nb) -> list[tuple[str, str, bool]]:
+    """(English, where, generated?) for every text of a notebook that needs translating, in order."""
+    units = []
+    for i, cell in enumerate(nb.cells):
+        where = f"cell {i}"
+        if cell.cell_type == "markdown":
+            units += [(p, where, False) for p in paragraphs(cell.source) if needs_translation(p)]
+            continue
+        if cell.cell_type != "code":
+            continue
+        for out in cell.get("outputs", []):
+            if out.get("output_type") == "stream":
+                for line in _text(out.get("text")).split("\n"):
+                    if needs_translation(line):
+                        units.append((template_of(line)[0], where, True))
+                continue
+            data = out.get("data", {})
+            if "text/markdown" in data:
+                units += [
+                    (template_of(u)[0], where, True)
+                    for u in generated_units(_text(data["text/markdown"]))
+                ]
+            if "text/latex" in data:
+                units += [
+                    (template_of(u)[0], where, True) for u in latex_units(_text(data["text/latex"]))
+                ]
+            figure = out.get("metadata", {}).get("image/png", {}).get("servo_z", {})
+            units += [(t, where, True) for t in figure.get("texts", [])]
+    return units
+
+
+def handout_units() -> list[tuple[str, str, bool]]:
+    """The builder's own words (title block, contents, notes on cut outputs)."""
+    sys.path.insert(0, str(ROOT / "tools"))
+    import build_handouts  # noqa: PLC0415
+
+    return [(t, "build_handouts.py", "{" in t) for t in build_handouts.HANDOUT_TEXTS]
+
+
+def merge(path: Path, units: list[tuple[str, str, bool]], title: str) -> tuple[int, int, int]:
+    """Update one catalog; returns (kept, fuzzy, new)."""
+    old = polib.pofile(str(path)) if path.exists() else polib.POFile()
+    previous = {e.msgid: e for e in old if not e.obsolete}
+    po = polib.POFile(wrapwidth=78)
+    po.metadata = {
+        "Project-Id-Version": "servo-z",
+        "Language": LANGUAGE,
+        "MIME-Version": "1.0",
+        "Content-Type": "text/plain; charset=UTF-8",
+        "Content-Transfer-Encoding": "8bit",
+    }
+    po.header = f"Japanese translation of {title}.\nUpdate with: python tools/i18n.py update"
+    seen: dict[str, polib.POEntry] = {}
+    for msgid, where, generated in units:
+        if msgid in seen:
+            if (where, "") not in seen[msgid].occurrences:
+                seen[msgid].occurrences.append((where, ""))
+            continue
+        entry = polib.POEntry(msgid=msgid, msgstr="", occurrences=[(where, "")])
+        if generated:
+            entry.flags.append(BRACE)
+        if msgid in previous:
+            entry.msgstr = previous[msgid].msgstr
+            entry.tcomment = previous[msgid].tcomment
+            if "fuzzy" in previous[msgid].flags:
+                entry.flags.append("fuzzy")
+                entry.previous_msgid = previous[msgid].previous_msgid
+        seen[msgid] = entry
+        po.append(entry)
+    unused = [e for m, e in previous.items() if m not in seen and e.msgstr]
+    kept = fuzzy = new = 0
+    for entry in po:
+        if entry.msgid in previous:
+            kept += 1
+            continue
+        best, score = None, SIMILAR
+        for cand in unused:
+            ratio = difflib.SequenceMatcher(None, entry.msgid, cand.msgid).ratio()
+            if ratio > score:
+                best, score = cand, ratio
+        if best is not None:
+            entry.msgstr = best.msgstr
+            entry.flags.append("fuzzy")
+            entry.previous_msgid = best.msgid
+            fuzzy += 1
+        else:
+            new += 1
+    path.parent.mkdir(parents=True, exist_ok=True)
+    po.save(str(path))
+    return kept, fuzzy, new
+
+
+def catalogs() -> list[tuple[Path, list[tuple[str, str, bool]], str]]:
+    """Every catalog with the units it must hold."""
+    out = []
+    for nb_path in sorted(NOTEBOOKS.glob("[0-9][0-9]_*.ipynb")):
+        nb = nbformat.read(nb_path, as_version=4)
+        out.append((LOCALE / LANGUAGE / f"{nb_path.stem}.po", notebook_units(nb), nb_path.name))
+    out.append((HANDOUT_CATALOG, handout_units(), "the handouts' title block and notes"))
+    return out
+
+
+MATH_OR_CODE = re.compile(r"\$\$.+?\$\$|\$[^$\n]+?\$|`[^`\n]+`", re.S)
+QUOTED = re.compile(r"「[^」]*」|^>.*$", re.M)  # the report's own words keep its punctuation
+LIST_ITEM = re.compile(r"^\s*(?:[*+-]|\d+\.)\s", re.M)
+HEADING = re.compile(r"^#+ ")
+KEPT_AS_IS = 3  # an entry of at most this many words may stay English (names, symbols)
+KEEP_ENGLISH = "keep English"  # translator comment: this entry stays English on purpose
+
+
+def malformed(msgid: str, msgstr: str, keep_english: bool = False) -> list[str]:
+    """What a translation breaks: placeholders, math, code, Markdown structure, punctuation style."""
+    out = []
+    if placeholders(msgid) != placeholders(msgstr):
+        out.append(
+            f"placeholders {sorted(placeholders(msgid))} became {sorted(placeholders(msgstr))}"
+        )
+    for span in MATH_OR_CODE.findall(msgid):
+        if span not in msgstr:
+            out.append(f"math or code {span[:40]!r} changed or missing")
+    head = HEADING.match(msgid)
+    if head and not msgstr.startswith(head.group(0)):
+        out.append(f"heading level {head.group(0).strip()!r} not kept")
+    if len(LIST_ITEM.findall(msgid)) != len(LIST_ITEM.findall(msgstr)):
+        out.append("number of list items changed")
+    if msgid.count("|") != msgstr.count("|"):
+        out.append("table cells changed")
+    if msgid.count("**") != msgstr.count("**"):
+        out.append("bold markers (**) changed")
+    rest = QUOTED.sub("", MATH_OR_CODE.sub("", msgstr))
+    if "．" in rest or "，" in rest:
+        out.append("punctuation: this edition uses 。 and 、, not ． and ，")
+    for term in GLOSSARY:
+        for variant in term.variants:
+            if variant in rest:
+                out.append(f"terminology: write {term.japanese}, not {variant} (the glossary)")
+    short = len(msgid.split()) <= KEPT_AS_IS or keep_english
+    if not JAPANESE.search(msgstr) and (msgstr != msgid or not short):
+        out.append("no Japanese in the translation")
+    return out
+
+
+def problems(path: Path) -> list[str]:
+    """Untranslated, fuzzy and malformed entries of one catalog, one line each."""
+    if not path.exists():
+        return [f"{_rel(path)}: missing (run: python tools/i18n.py update)"]
+    lines = []
+    for e in polib.pofile(str(path)):
+        if e.obsolete:
+            continue
+        shown = e.msgid.replace("\n", " ")[:100]
+        if "fuzzy" in e.flags or not e.msgstr:
+            state = "fuzzy" if "fuzzy" in e.flags else "untranslated"
+            lines.append(f"{_rel(path)}:{e.linenum}: {state}: {shown!r}")
+            continue
+        keep = KEEP_ENGLISH in (e.tcomment or "")
+        lines += [
+            f"{_rel(path)}:{e.linenum}: {why}: {shown!r}"
+            for why in malformed(e.msgid, e.msgstr, keep)
+        ]
+    return lines
+
+
+def _rel(path: Path) -> str:
+    try:
+        return str(path.resolve().relative_to(ROOT))
+    except ValueError:
+        return str(path)
+
+
+def main(argv=None) -> int:
+    p = argparse.ArgumentParser(prog="i18n.py", description=__doc__.splitlines()[0])
+    p.add_argument("command", choices=["update", "check", "stats"])
+    p.add_argument("catalogs", nargs="*", type=Path, help="check: only these PO files")
+    args = p.parse_args(argv)
+    if args.command == "update":
+        for path, units, title in catalogs():
+            kept, fuzzy, new = merge(path, units, title)
+            print(f"{_rel(path)}: {kept} kept, {fuzzy} fuzzy, {new} new")
+        return 0
+    if args.command == "check":
+        paths = args.catalogs or [path for path, _, _ in catalogs()]
+        bad = [line for path in paths for line in problems(path)]
+        print("\n".join(bad) if bad else "every entry is translated")
+        return 1 if bad else 0
+    for path, units, _ in catalogs():
+        print(f"{_rel(path)}: {len({u for u, _, _ in units})} entries")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,98 @@
+"""A notebook in another language, from its executed English original and a catalog.
+
+Code cells and their code stay as they are; every text a reader sees is
+looked up in the catalog (``derivations.presentation.i18n``):
+
+* Markdown cells, paragraph by paragraph;
+* generated Markdown outputs (sentences whole, tables cell by cell) and
+  printed text (line by line), as templates whose numbers and math come from
+  the English output;
+* figures: the Japanese PNG that the kernel drew beside the English one
+  (``servo_z.ja`` in the output's metadata, see
+  ``derivations.presentation.figure_text``); a figure with English words but
+  no Japanese drawing is refused.
+
+Math (``text/latex``) is not translated.  Any text without a usable
+translation raises :class:`TranslationError` naming the notebook, the cell
+and the text.
+"""
+
+from __future__ import annotations
+
+import copy
+
+from derivations.presentation.i18n import Catalog, MissingTranslation
+
+__all__ = ["TranslationError", "translate_notebook", "strip_translation_metadata"]
+
+
+class TranslationError(RuntimeError):
+    """A text without a usable translation; the message names notebook, cell and text."""
+
+
+def _text(value) -> str:
+    return "".join(value) if isinstance(value, list) else (value or "")
+
+
+def _output(out, catalog: Catalog):
+    kind = out.get("output_type")
+    if kind == "stream":
+        out["text"] = catalog.lines(_text(out.get("text")))
+        return
+    if kind not in ("execute_result", "display_data"):
+        return
+    data = out.get("data", {})
+    meta = out.get("metadata", {})
+    if "text/markdown" in data:
+        data["text/markdown"] = catalog.generated_markdown(_text(data["text/markdown"]))
+    elif "text/latex" in data:
+        data["text/latex"] = catalog.latex(_text(data["text/latex"]))
+    elif list(data) == ["text/plain"]:
+        data["text/plain"] = catalog.lines(_text(data["text/plain"]))
+    figure = (
+        meta.get("image/png", {}).get("servo_z")
+        if isinstance(meta.get("image/png"), dict)
+        else None
+    )
+    if figure:
+        for template in figure.get("texts", []):
+            catalog.lookup(template)  # each figure text must be translated
+        if "ja" not in figure:
+            text = (figure.get("missing") or figure["texts"])[0]
+            raise MissingTranslation(
+                text,
+                "no Japanese drawing of the figure (drawn only when the notebook is executed, "
+                "with every text of the figure translated)",
+            )
+        data["image/png"] = figure["ja"]
+    if isinstance(meta.get("image/png"), dict):
+        meta["image/png"].pop("servo_z", None)
+
+
+def translate_notebook(nb, catalog: Catalog, name: str):
+    """A translated copy of the executed notebook ``nb`` (``name`` for messages)."""
+    nb = copy.deepcopy(nb)
+    for index, cell in enumerate(nb.cells):
+        try:
+            if cell.cell_type == "markdown":
+                cell.source = catalog.markdown(cell.source)
+            elif cell.cell_type == "code":
+                for out in cell.get("outputs", []):
+                    _output(out, catalog)
+        except MissingTranslation as exc:
+            raise TranslationError(
+                f"{name}: cell {index}: {exc} (run python tools/i18n.py update, then translate "
+                f"it in notebooks/locale/ja/{name.removesuffix('.ipynb')}.po)"
+            ) from None
+    return nb
+
+
+def strip_translation_metadata(nb):
+    """The English copy: the Japanese drawings removed from the figures' metadata."""
+    nb = copy.deepcopy(nb)
+    for cell in nb.cells:
+        for out in cell.get("outputs", []) if cell.cell_type == "code" else []:
+            meta = out.get("metadata", {}).get("image/png")
+            if isinstance(meta, dict) and "servo_z" in meta:
+                meta["servo_z"].pop("ja", None)
+    return nb
