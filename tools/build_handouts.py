@@ -39,6 +39,7 @@ a saved error output with ``--stored`` (unless the cell is tagged
 from __future__ import annotations
 
 import argparse
+import contextlib
 import copy
 import datetime as dt
 import json
@@ -56,6 +57,7 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT / "tools"))
 
+import kernel_zygote  # noqa: E402
 import nbformat  # noqa: E402
 import run_notebooks  # noqa: E402
 from translate_notebook import (  # noqa: E402
@@ -513,6 +515,12 @@ def _parse(argv):
         "--out, else <out>/notebooks)",
     )
     p.add_argument(
+        "--no-zygote",
+        action="store_true",
+        help="start every kernel from scratch instead of forking one that has imported "
+        "the libraries (tools/kernel_zygote.py)",
+    )
+    p.add_argument(
         "--no-combined",
         action="store_true",
         help="skip the combined handout (skipped anyway for a single notebook)",
@@ -601,11 +609,35 @@ def main(argv=None) -> int:
     args, paths = _parse(argv)
     out = args.out.resolve()
     try:
-        return _build(args, paths, out)
+        with _kernels(args) as kernel:
+            args.kernel = kernel
+            return _build(args, paths, out)
     except KeyboardInterrupt:
         print("error: interrupted; the PDFs of this build were not all written", file=sys.stderr)
         _remove_stale(out, None)
         return 130
+
+
+@contextlib.contextmanager
+def _kernels(args):
+    """The kernel spec to execute with: forked from a zygote (default) or Jupyter's own."""
+    if args.stored or args.no_zygote or not hasattr(os, "fork"):
+        yield None
+        return
+    with tempfile.TemporaryDirectory(prefix="servo-z-kernels-") as tmp:
+        sock = Path(tmp) / "zygote.sock"
+        zygote = subprocess.Popen(
+            [sys.executable, str(Path(kernel_zygote.__file__).resolve()), "serve", str(sock)],
+            stdin=subprocess.DEVNULL,
+        )
+        try:
+            yield kernel_zygote.KERNEL_NAME, str(kernel_zygote.kernel_spec_dir(Path(tmp), sock))
+        finally:
+            zygote.terminate()
+            try:
+                zygote.wait(timeout=10)
+            except subprocess.TimeoutExpired:
+                zygote.kill()
 
 
 def _catalogs(paths: list[Path], langs: list[str], locale: Path) -> dict:
@@ -673,7 +705,7 @@ def _build(args, paths: list[Path], out: Path) -> int:
         t0 = time.perf_counter()
         if args.stored:
             return nb, nb, 0.0
-        nb = run_notebooks.execute(path, args.timeout, nb=nb)
+        nb = run_notebooks.execute(path, args.timeout, nb=nb, kernel=args.kernel)
         run_notebooks.write_atomically(nb, exec_dir / path.name)
         return nb, prepare(nb, path.name, stored=False), time.perf_counter() - t0
 

@@ -146,6 +146,7 @@ def merge(path: Path, units: list[tuple[str, str, bool]], title: str) -> tuple[i
             entry.msgstr = best.msgstr
             entry.flags.append("fuzzy")
             entry.previous_msgid = best.msgid
+            unused.remove(best)  # one old translation is offered once
             fuzzy += 1
         else:
             new += 1

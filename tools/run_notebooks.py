@@ -141,9 +141,25 @@ def _failed_cell(nb, exc) -> str:
     return one_line(str(exc).strip().splitlines()[-1]) if str(exc).strip() else type(exc).__name__
 
 
-def execute(path: Path, timeout: int = TIMEOUT, nb=None) -> nbformat.NotebookNode:
+def _manager_class(kernel_dir: str):
+    """A kernel manager class that finds kernel specs in ``kernel_dir`` (and Jupyter's own)."""
+    from jupyter_client.kernelspec import KernelSpecManager  # noqa: PLC0415
+    from jupyter_client.manager import AsyncKernelManager  # noqa: PLC0415
+
+    class Manager(AsyncKernelManager):
+        def _kernel_spec_manager_default(self):
+            return KernelSpecManager(data_dir=self.data_dir, kernel_dirs=[kernel_dir])
+
+    return Manager
+
+
+def execute(
+    path: Path, timeout: int = TIMEOUT, nb=None, kernel: tuple[str, str] | None = None
+) -> nbformat.NotebookNode:
     """Run one notebook in a fresh kernel; return it with outputs.
 
+    ``kernel`` is ``(name, folder)`` of another kernel spec (the handout
+    build's forked kernels, ``kernel_zygote.py``); default: this Python's.
     Raises BadNotebook if the file is not a valid notebook, NotebookError if
     a cell raises, runs longer than ``timeout`` seconds, or kills the kernel.
     """
@@ -153,10 +169,12 @@ def execute(path: Path, timeout: int = TIMEOUT, nb=None) -> nbformat.NotebookNod
     def on_cell_start(cell, cell_index):
         running["index"] = cell_index + 1
 
+    extra = {} if kernel is None else {"kernel_manager_class": _manager_class(kernel[1])}
     client = NotebookClient(
         nb,
+        **extra,  # the client creates the kernel manager, so it also shuts the kernel down
         timeout=timeout,
-        kernel_name="python3",
+        kernel_name="python3" if kernel is None else kernel[0],
         record_timing=False,
         extra_arguments=["--IPKernelApp.log_level=CRITICAL"],
         resources={"metadata": {"path": str(path.parent)}},
