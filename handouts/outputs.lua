@@ -315,10 +315,40 @@ function Math(m)
     '#[#set math.equation(numbering: _ => "' .. label .. '"); ' .. typst .. "]")
 end
 
+-- A number and its unit stay on one line ("0.5 s", "5 %", "$T$ s"): the
+-- space between them becomes a no-break space.
+local UNITS = { "samples", "sample", "deg", "rad", "ms", "mV", "Hz", "dB", "s", "V", "%", "°",
+                "サンプル", "桁", "倍", "行" }
+
+local function is_unit(text)
+  for _, unit in ipairs(UNITS) do
+    if text:sub(1, #unit) == unit then
+      local next = text:byte(#unit + 1)
+      -- the word ends there: end, punctuation, or a Japanese character
+      if next == nil or text:sub(#unit + 1, #unit + 1):match("%p") or next >= 0xE3 then
+        return true
+      end
+    end
+  end
+  return false
+end
+
+local function keep_units_together(inlines)
+  for i = 1, #inlines - 2 do
+    local a, gap, b = inlines[i], inlines[i + 1], inlines[i + 2]
+    local number = (a.t == "Str" and a.text:match("%d$")) or (a.t == "Math" and a.mathtype == "InlineMath")
+    if number and gap.t == "Space" and b.t == "Str" and is_unit(b.text) then
+      inlines[i + 1] = pandoc.Str("\u{00A0}")
+    end
+  end
+  return inlines
+end
+
 -- Math inside a Markdown output is read after the Math pass above, so the
 -- Div function runs first (bottom-up) and returns fresh Math elements that
 -- pandoc then visits; order the passes explicitly:
 return {
   { Div = Div },
   { Math = Math, Image = Image },
+  { Inlines = keep_units_together },
 }

@@ -81,6 +81,8 @@
     }
   }
   show math.equation.where(block: true): it => fit-width(it)
+  // a quotation (the report's words) stays with the explanation after it
+  show quote.where(block: true): it => block(sticky: true, it)
   show table: it => fit-width(it)
   set table(stroke: 0.4pt + luma(150), inset: 4pt)
   show table: set text(8.5pt)

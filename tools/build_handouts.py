@@ -57,6 +57,7 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT / "tools"))
 
+sys.modules.setdefault("rfc3987_syntax", None)  # ~1 s of imports saved (see run_notebooks.py)
 import kernel_zygote  # noqa: E402
 import nbformat  # noqa: E402
 import run_notebooks  # noqa: E402
@@ -786,6 +787,7 @@ def _build(args, paths: list[Path], out: Path) -> int:
     if not args.stored:
         _save_timings(exec_dir, timings)
     if not args.no_combined and n > 1:
+        jobs = []
         for lang in langs:
             for edition in EDITIONS:
                 combined = _typ_folder(typ_dir, lang, edition) / "combined.main.typ"
@@ -793,8 +795,13 @@ def _build(args, paths: list[Path], out: Path) -> int:
                     wrapper(bodies[lang, edition.name], version, date, True, lang, words[lang]),
                     encoding="utf-8",
                 )
+                jobs.append((lang, edition, combined))
+        # typst releases the GIL: the combined handouts compile side by side
+        with ThreadPoolExecutor(max_workers=args.jobs) as pool:
+            compiled = [pool.submit(compile_pdf, combined, stamp) for *_, combined in jobs]
+            for (lang, edition, _), future in zip(jobs, compiled, strict=True):
                 try:
-                    pdf, pages = compile_pdf(combined, stamp)
+                    pdf, pages = future.result()
                 except BuildError as exc:
                     return _fail(out, "combined handout", None, exc)
                 target = (out / "ja" if lang == "ja" else out) / edition.folder / COMBINED

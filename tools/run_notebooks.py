@@ -30,11 +30,16 @@ import time
 import warnings
 from pathlib import Path
 
-import nbformat
-from nbclient import NotebookClient
-from nbclient.exceptions import CellExecutionError, CellTimeoutError, DeadKernelError
+# nbformat validates with jsonschema, whose optional IRI format checker
+# (rfc3987_syntax) compiles a grammar for about 1 s when imported; no notebook
+# schema uses that format, so every tool here starts without it.
+sys.modules.setdefault("rfc3987_syntax", None)
 
-from derivations._atomic import write_bytes_atomically
+import nbformat  # noqa: E402
+from nbclient import NotebookClient  # noqa: E402
+from nbclient.exceptions import CellExecutionError, CellTimeoutError, DeadKernelError  # noqa: E402
+
+from derivations._atomic import write_bytes_atomically  # noqa: E402
 
 ROOT = Path(__file__).resolve().parent.parent
 NOTEBOOKS = ROOT / "notebooks"

@@ -7,6 +7,7 @@ the second build must give the same bytes.
 
 import re
 import sys
+import unicodedata
 from pathlib import Path
 
 import nbformat
@@ -82,8 +83,9 @@ def test_no_english_sentence(builds, name):
 
 
 def test_each_term_in_one_form(builds):
-    text = "\n".join(lines_of(builds[0] / "ja" / "servo-z_handouts.pdf"))
+    text = "".join(lines_of(builds[0] / "ja" / "servo-z_handouts.pdf"))
     text = re.sub(r"「[^」]*」", "", text)  # the report's own words, quoted
+    text = re.sub(r"\s+", "", unicodedata.normalize("NFKC", text))  # math italic 𝑧 -> z
     for term in GLOSSARY:
         assert term.japanese in text, term.japanese
         for variant in term.variants:
@@ -188,3 +190,12 @@ def test_missing_and_fuzzy_translations_fail_the_build(tmp_path):
     catalog({"# A title": "# 題", "A paragraph to translate.": "訳す段落。"})
     assert build_handouts.main(args) == 0
     assert "訳す段落" in "".join(lines_of(tmp_path / "out" / "ja" / "01_demo.pdf"))
+
+
+def test_japanese_line_breaking(builds):
+    """No line starts with closing punctuation (kinsoku): 。、）」 stay with the text before."""
+    for name in ("servo-z_handouts.pdf", "servo-z_exercises.pdf", "servo-z_solutions.pdf"):
+        starts = [
+            line[:20] for line in lines_of(builds[0] / "ja" / name) if line[:1] in "。、）」』"
+        ]
+        assert starts == [], name
