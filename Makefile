@@ -59,6 +59,7 @@ bench: $(STAMP)
 	$(PY) bench/bench_compare.py
 	$(PY) bench/bench_lab.py
 	$(PY) bench/bench_builder.py
+	$(PY) bench/bench_handouts.py
 
 clean:
 	rm -rf build
