@@ -57,3 +57,44 @@ def test_powers_come_in_descending_order(coeffs):
 def test_bad_input(call, error, message):
     with pytest.raises(error, match=message):
         call()
+
+
+def _from_latex(text):
+    """Read back the LaTeX these printers write (products by spaces, powers, \\left( \\right))."""
+    from sympy.parsing.sympy_parser import (
+        implicit_multiplication_application,
+        parse_expr,
+        standard_transformations,
+    )
+
+    plain = text.replace(r"\left(", "(").replace(r"\right)", ")").replace(r"\tau", "tau")
+    plain = re.sub(r"\^\{([^}]*)\}", r"**(\1)", plain)
+    plain = re.sub(r"\\frac\{(.*)\}\{(.*)\}", r"(\1)/(\2)", plain)
+    names = {"z": z, "a": a, "g": g, "T": T, "tau": sp.Symbol("tau", positive=True)}
+    return parse_expr(
+        plain,
+        local_dict=names,
+        transformations=(*standard_transformations, implicit_multiplication_application),
+    )
+
+
+COEFFICIENT = st.builds(
+    lambda c1, c2, c3: c1 * a + c2 * T * g + c3,
+    st.integers(-3, 3),
+    st.integers(-3, 3),
+    st.integers(-3, 3),
+)
+
+
+@given(st.lists(COEFFICIENT, min_size=1, max_size=4))
+def test_polynomial_latex_means_the_polynomial(coefficients):
+    """Regression: a compound constant term with leading minus was printed with flipped signs."""
+    poly = sum(c * z**i for i, c in enumerate(coefficients))
+    assert sp.expand(_from_latex(polynomial_latex(poly, z)) - poly) == 0
+
+
+def test_compound_negative_constant_keeps_its_signs():
+    tau = sp.Symbol("tau", positive=True)
+    num = z * (T + a * tau - tau) - T * a - a * tau + tau
+    assert polynomial_latex(num, z) == r"\left(T + a \tau - \tau\right) z - T a - a \tau + \tau"
+    assert sp.expand(_from_latex(polynomial_latex(num, z)) - num) == 0

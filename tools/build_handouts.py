@@ -468,6 +468,18 @@ def _load_timings(exec_dir: Path) -> dict:
     return {k: float(v) for k, v in data.items() if isinstance(v, (int, float))}
 
 
+def _estimate(nb) -> float:
+    """Seconds a first build may take to execute ``nb``: its code, and its figures (drawn twice)."""
+    code = sum(len(c.source) for c in nb.cells if c.cell_type == "code")
+    figures = sum(
+        "image/png" in o.get("data", {})
+        for c in nb.cells
+        if c.cell_type == "code"
+        for o in c.outputs
+    )
+    return code / 2000 + 1.2 * figures
+
+
 def _save_timings(exec_dir: Path, timings: dict) -> None:
     exec_dir.mkdir(parents=True, exist_ok=True)
     write_bytes_atomically(
@@ -746,8 +758,8 @@ def _build(args, paths: list[Path], out: Path) -> int:
     bodies: dict = {(lang, e.name): [] for lang in langs for e in EDITIONS}
     timings = _load_timings(exec_dir)
     with ThreadPoolExecutor(max_workers=args.jobs) as pool:
-        # the slowest notebooks (by the last build's times) start first
-        order = sorted(range(n), key=lambda j: -timings.get(paths[j].name, 0.0))
+        # the slowest notebooks (by the last build's times, else by an estimate) start first
+        order = sorted(range(n), key=lambda j: -timings.get(paths[j].name, _estimate(notebooks[j])))
         futures = {j: pool.submit(work, paths[j], notebooks[j]) for j in order}
         for i, path in enumerate(paths, start=1):
             try:

@@ -42,6 +42,8 @@ def polynomial_latex(expr, var) -> str:
     'z^{2} - z + T g'
     >>> polynomial_latex(2*z**2 - (1 + g)*z, z)
     '2 z^{2} - \\\\left(g + 1\\\\right) z'
+    >>> polynomial_latex(z + T - 2*g - 3, z)
+    'z + T - 2 g - 3'
     """
     var = as_symbol(var, "var")
     expr = sp.expand(as_expr(expr, "expr"))
@@ -51,8 +53,11 @@ def polynomial_latex(expr, var) -> str:
     parts = []
     for (power,), c in poly.terms():
         sign, text = _coefficient(c)
-        if power == 0 and text.startswith(r"\left("):
-            text = text[len(r"\left(") : -len(r"\right)")]  # a constant term needs no parentheses
+        if power == 0 and isinstance(c, sp.Add):
+            # a compound constant term needs no parentheses: print it with its own
+            # signs (negating it and dropping the parentheses would flip them)
+            text = sp.latex(c)
+            sign, text = ("-", text[2:]) if text.startswith("- ") else ("+", text)
         monomial = (
             "" if power == 0 else (sp.latex(var) if power == 1 else f"{sp.latex(var)}^{{{power}}}")
         )
