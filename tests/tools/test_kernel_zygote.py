@@ -5,8 +5,8 @@ import sys
 import time
 from pathlib import Path
 
-import nbformat
 import pytest
+from conftest import make_notebook
 
 ROOT = Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(ROOT / "tools"))
@@ -23,14 +23,7 @@ print(json.dumps({"cwd": os.getcwd(), "path": sys.path, "backend": matplotlib.ge
 
 
 def _notebook(path, *sources):
-    nb = nbformat.v4.new_notebook(cells=[nbformat.v4.new_code_cell(s) for s in sources])
-    nb.metadata["kernelspec"] = {
-        "name": "python3",
-        "display_name": "Python 3",
-        "language": "python",
-    }
-    nbformat.write(nb, path)
-    return path
+    return make_notebook(path, *sources)  # a title cell, then one code cell per source
 
 
 class _Args:
@@ -55,9 +48,9 @@ def test_forked_kernel_starts_like_a_fresh_one(tmp_path, monkeypatch):
     with build_handouts._kernels(_Args()) as kernel:
         assert kernel is not None
         forked = run_notebooks.execute(path, 60, kernel=kernel)
-    assert forked.cells[0].outputs[0].text == fresh.cells[0].outputs[0].text
-    assert '"probe": "yes"' in forked.cells[0].outputs[0].text
-    assert str(folder) in forked.cells[0].outputs[0].text
+    assert forked.cells[1].outputs[0].text == fresh.cells[1].outputs[0].text
+    assert '"probe": "yes"' in forked.cells[1].outputs[0].text
+    assert str(folder) in forked.cells[1].outputs[0].text
 
 
 def test_timeouts_and_dead_kernels_leave_nothing_running(tmp_path):
@@ -68,7 +61,7 @@ def test_timeouts_and_dead_kernels_leave_nothing_running(tmp_path):
     )
     dies = _notebook(tmp_path / "02_dies.ipynb", "import os\nos._exit(3)")
     with build_handouts._kernels(_Args()) as kernel:
-        with pytest.raises(run_notebooks.NotebookError, match="timed out after 2 s in cell 1"):
+        with pytest.raises(run_notebooks.NotebookError, match="timed out after 2 s in cell 2"):
             run_notebooks.execute(slow, 2, kernel=kernel)
         pid = int(pid_file.read_text())
         deadline = time.monotonic() + 10
