@@ -454,7 +454,7 @@ def compile_pdf(source: Path, stamp: int) -> tuple[bytes, int]:
     return pdf, len(re.findall(rb"/Type\s*/Page(?![s\w])", pdf))
 
 
-TIMINGS = "timings.json"  # in <out>/executed/: each notebook's last execution time
+TIMINGS = "timings.json"  # in <out>/executed/: each notebook's last build (execute + typeset) time
 
 
 def _load_timings(exec_dir: Path) -> dict:
@@ -469,15 +469,17 @@ def _load_timings(exec_dir: Path) -> dict:
 
 
 def _estimate(nb) -> float:
-    """Seconds a first build may take to execute ``nb``: its code, and its figures (drawn twice)."""
+    """Seconds a first build may take on ``nb``: code and figures (drawn twice) to execute,
+    prose to typeset in four editions."""
     code = sum(len(c.source) for c in nb.cells if c.cell_type == "code")
+    prose = sum(len(c.source) for c in nb.cells if c.cell_type == "markdown")
     figures = sum(
         "image/png" in o.get("data", {})
         for c in nb.cells
         if c.cell_type == "code"
         for o in c.outputs
     )
-    return code / 2000 + 1.2 * figures
+    return code / 2000 + 1.2 * figures + prose / 4000
 
 
 def _save_timings(exec_dir: Path, timings: dict) -> None:
@@ -774,7 +776,7 @@ def _build(args, paths: list[Path], out: Path) -> int:
                     f.cancel()
                 (args.notebooks_out / "ja" / path.name).unlink(missing_ok=True)
                 return _fail(out, f"[{i}/{n}] {path.name}", path.stem, exc)
-            timings[path.name] = seconds
+            timings[path.name] = seconds + typeset_seconds  # the whole work of the notebook
             for (lang, edition_name), (body, pdf, _) in done.items():
                 root = out / "ja" if lang == "ja" else out
                 if edition_name == WITH_SOLUTIONS.name:
