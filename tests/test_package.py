@@ -92,6 +92,8 @@ def test_wheel_contents(wheel):
         "derivations/lab/data/report_2016.txt",
         "derivations/presentation/figures.py",
         "derivations/_poles.py",
+        "derivations/lab/locale/ja.po",
+        "derivations/presentation/i18n.py",
     ):
         assert required in names
     assert any(n.endswith(".dist-info/licenses/LICENSE") for n in names)
@@ -129,3 +131,10 @@ def test_cli_on_a_users_file(installed, tmp_path):
         [str(installed / "bin" / "servo-z-analyse"), "mine.csv", "--no-figures"], cwd=tmp_path
     ).stdout
     assert re.search(r"^mine\s+2\.1\s+0\.1\b", out, re.M)
+
+
+def test_cli_in_japanese_from_the_wheel(installed, tmp_path):
+    """The catalog is package data: the installed analyser speaks Japanese."""
+    cmd = [str(installed / "bin" / "servo-z-analyse"), "--no-figures", "--lang", "ja"]
+    out = _run(cmd, cwd=tmp_path).stdout
+    assert "実効ループゲイン" in out and "整定時間" in out
