@@ -39,8 +39,8 @@
   }
 }
 
-#let handout(title: none, version: "", date: "", combined: false, language: "en", body) = {
-  set document(title: if title == none { "servo-z handouts" } else { title }, author: "servo-z")
+#let handout(title: none, version: "", date: "", combined: false, language: "en", name: "servo-z handouts", body) = {
+  set document(title: if title == none { name } else { title }, author: "servo-z")
   set page(
     paper: "a4",
     margin: (x: 20mm, top: 20mm, bottom: 22mm),

@@ -419,7 +419,8 @@ def wrapper(
     head = (
         f'#import "style.typ": *\n'
         f"#show: handout.with(version: {_typst_string(version)}, date: {_typst_string(date)}, "
-        f"combined: {'true' if combined else 'false'}, language: {_typst_string(language)})\n"
+        f"combined: {'true' if combined else 'false'}, language: {_typst_string(language)}, "
+        f"name: {_typst_string(words['title'])})\n"
     )
     if combined:
         head += (
