@@ -6,6 +6,7 @@
 #   make lint       -- ruff check + ruff format --check
 #   make format     -- ruff format + ruff check --fix
 #   make notebooks  -- re-execute the notebooks in place (refresh their stored outputs)
+#   make translations -- update the Japanese catalogs from the notebooks, list what to translate
 #   make docs       -- the HTML site with the API reference in build/site/
 #   make bench      -- the benchmarks -> bench/RESULTS.md, bench/RESULTS_plants.md
 PYTHON ?= python3
@@ -14,7 +15,7 @@ PY     := $(VENV)/bin/python
 STAMP  := $(VENV)/.installed
 PYTEST := $(PY) -m pytest -q -n 2 --dist loadscope
 
-.PHONY: handouts test check lint format notebooks docs bench clean
+.PHONY: handouts test check lint format notebooks translations docs bench clean
 
 # (Re)install when the pins or the package metadata change.
 $(STAMP): environment.txt pyproject.toml
@@ -46,6 +47,12 @@ format: $(STAMP)
 # `make test` then compares the stored outputs with fresh runs.
 notebooks: $(STAMP)
 	$(PY) tools/run_notebooks.py
+
+# After `make notebooks`: new English -> empty entries, changed English -> fuzzy;
+# then list every entry left to translate (exit 1 while any is left).
+translations: $(STAMP)
+	$(PY) tools/i18n.py update
+	$(PY) tools/i18n.py check
 
 docs: $(STAMP)
 	$(PY) tools/build_site.py
