@@ -671,7 +671,7 @@ def _catalogs(paths: list[Path], langs: list[str], locale: Path) -> dict:
                     "update, then translate it; or build with --lang en)"
                 )
         try:
-            found[path.name] = load_catalog([po, words], name=po.name)
+            found[path.name] = load_catalog([po, words])
         except (OSError, ValueError) as exc:
             raise TranslationError(
                 f"{po.name}: not a readable PO file: {run_notebooks.one_line(exc)}"

@@ -28,6 +28,7 @@ notebook and the text.
 from __future__ import annotations
 
 import argparse
+import copy
 import difflib
 import re
 import sys
@@ -35,19 +36,18 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
+sys.path.insert(0, str(ROOT / "tools"))
 
 import nbformat  # noqa: E402
 import polib  # noqa: E402
+from translate_notebook import translate_cell  # noqa: E402
 
 from derivations.presentation.glossary import GLOSSARY  # noqa: E402
 from derivations.presentation.i18n import (  # noqa: E402
     JAPANESE,
-    generated_units,
-    latex_units,
-    needs_translation,
-    paragraphs,
+    VERBATIM,
+    Recorder,
     placeholders,
-    template_of,
 )
 
 NOTEBOOKS = ROOT / "notebooks"
@@ -58,44 +58,22 @@ SIMILAR = 0.6  # difflib ratio above which a vanished entry's translation is off
 BRACE = "python-brace-format"
 
 
-def _text(value) -> str:
-    return "".join(value) if isinstance(value, list) else (value or "")
-
-
 def notebook_units(nb) -> list[tuple[str, str, bool]]:
-    """(English, where, generated?) for every text of a notebook that needs translating, in order."""
+    """(English, where, generated?) for every text of a notebook that needs translating, in order.
+
+    The notebook is run through the translation itself (``translate_cell``)
+    with a catalog that records every lookup.
+    """
     units = []
     for i, cell in enumerate(nb.cells):
-        where = f"cell {i}"
-        if cell.cell_type == "markdown":
-            units += [(p, where, False) for p in paragraphs(cell.source) if needs_translation(p)]
-            continue
-        if cell.cell_type != "code":
-            continue
-        for out in cell.get("outputs", []):
-            if out.get("output_type") == "stream":
-                for line in _text(out.get("text")).split("\n"):
-                    if needs_translation(line):
-                        units.append((template_of(line)[0], where, True))
-                continue
-            data = out.get("data", {})
-            if "text/markdown" in data:
-                units += [
-                    (template_of(u)[0], where, True)
-                    for u in generated_units(_text(data["text/markdown"]))
-                ]
-            if "text/latex" in data:
-                units += [
-                    (template_of(u)[0], where, True) for u in latex_units(_text(data["text/latex"]))
-                ]
-            figure = out.get("metadata", {}).get("image/png", {}).get("servo_z", {})
-            units += [(t, where, True) for t in figure.get("texts", [])]
+        recorder = Recorder()
+        translate_cell(copy.deepcopy(cell), recorder, drawings=False)
+        units += [(key, f"cell {i}", generated) for key, _, generated in recorder.units]
     return units
 
 
 def handout_units() -> list[tuple[str, str, bool]]:
     """The builder's own words (title block, contents, notes on cut outputs)."""
-    sys.path.insert(0, str(ROOT / "tools"))
     import build_handouts  # noqa: PLC0415
 
     return [(t, "build_handouts.py", "{" in t) for t in build_handouts.HANDOUT_TEXTS]
@@ -165,7 +143,6 @@ def catalogs() -> list[tuple[Path, list[tuple[str, str, bool]], str]]:
     return out
 
 
-MATH_OR_CODE = re.compile(r"\$\$.+?\$\$|\$[^$\n]+?\$|`[^`\n]+`", re.S)
 QUOTED = re.compile(r"「[^」]*」|^>.*$", re.M)  # the report's own words keep its punctuation
 LIST_ITEM = re.compile(r"^\s*(?:[*+-]|\d+\.)\s", re.M)
 HEADING = re.compile(r"^#+ ")
@@ -180,7 +157,7 @@ def malformed(msgid: str, msgstr: str, keep_english: bool = False) -> list[str]:
         out.append(
             f"placeholders {sorted(placeholders(msgid))} became {sorted(placeholders(msgstr))}"
         )
-    for span in MATH_OR_CODE.findall(msgid):
+    for span in VERBATIM.findall(msgid):
         if span not in msgstr:
             out.append(f"math or code {span[:40]!r} changed or missing")
     head = HEADING.match(msgid)
@@ -192,7 +169,7 @@ def malformed(msgid: str, msgstr: str, keep_english: bool = False) -> list[str]:
         out.append("table cells changed")
     if msgid.count("**") != msgstr.count("**"):
         out.append("bold markers (**) changed")
-    rest = QUOTED.sub("", MATH_OR_CODE.sub("", msgstr))
+    rest = QUOTED.sub("", VERBATIM.sub("", msgstr))
     if "．" in rest or "，" in rest:
         out.append("punctuation: this edition uses 。 and 、, not ． and ，")
     for term in GLOSSARY:

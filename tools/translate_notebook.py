@@ -23,7 +23,7 @@ import copy
 
 from derivations.presentation.i18n import Catalog, MissingTranslation
 
-__all__ = ["TranslationError", "translate_notebook", "strip_translation_metadata"]
+__all__ = ["TranslationError", "translate_cell", "translate_notebook", "strip_translation_metadata"]
 
 
 class TranslationError(RuntimeError):
@@ -34,7 +34,7 @@ def _text(value) -> str:
     return "".join(value) if isinstance(value, list) else (value or "")
 
 
-def _output(out, catalog: Catalog):
+def _output(out, catalog: Catalog, drawings: bool) -> None:
     kind = out.get("output_type")
     if kind == "stream":
         out["text"] = catalog.lines(_text(out.get("text")))
@@ -42,31 +42,43 @@ def _output(out, catalog: Catalog):
     if kind not in ("execute_result", "display_data"):
         return
     data = out.get("data", {})
-    meta = out.get("metadata", {})
     if "text/markdown" in data:
         data["text/markdown"] = catalog.generated_markdown(_text(data["text/markdown"]))
     elif "text/latex" in data:
         data["text/latex"] = catalog.latex(_text(data["text/latex"]))
     elif list(data) == ["text/plain"]:
         data["text/plain"] = catalog.lines(_text(data["text/plain"]))
-    figure = (
-        meta.get("image/png", {}).get("servo_z")
-        if isinstance(meta.get("image/png"), dict)
-        else None
-    )
-    if figure:
-        for template in figure.get("texts", []):
-            catalog.lookup(template)  # each figure text must be translated
-        if "ja" not in figure:
-            text = (figure.get("missing") or figure["texts"])[0]
-            raise MissingTranslation(
-                text,
-                "no Japanese drawing of the figure (drawn only when the notebook is executed, "
-                "with every text of the figure translated)",
-            )
-        data["image/png"] = figure["ja"]
-    if isinstance(meta.get("image/png"), dict):
-        meta["image/png"].pop("servo_z", None)
+    png = out.get("metadata", {}).get("image/png")
+    figure = png.pop("servo_z", None) if isinstance(png, dict) else None
+    if not figure:
+        return
+    for template in figure.get("texts", []):
+        catalog.lookup(template)  # each figure text must be translated
+    if not drawings:
+        return
+    if "ja" not in figure:
+        text = (figure.get("missing") or figure["texts"])[0]
+        raise MissingTranslation(
+            text,
+            "no Japanese drawing of the figure (drawn only when the notebook is executed, "
+            "with every text of the figure translated)",
+        )
+    data["image/png"] = figure["ja"]
+
+
+def translate_cell(cell, catalog: Catalog, drawings: bool = True) -> None:
+    """Translate one cell in place: Markdown, or a code cell's outputs (see the module docstring).
+
+    ``drawings=False`` looks the figures' texts up but keeps their PNG (the
+    stored notebooks hold no Japanese drawing): what ``tools/i18n.py`` uses,
+    with a :class:`~derivations.presentation.i18n.Recorder`, to learn which
+    entries a notebook needs -- so extraction and translation cannot disagree.
+    """
+    if cell.cell_type == "markdown":
+        cell.source = catalog.markdown(cell.source)
+    elif cell.cell_type == "code":
+        for out in cell.get("outputs", []):
+            _output(out, catalog, drawings)
 
 
 def translate_notebook(nb, catalog: Catalog, name: str):
@@ -74,11 +86,7 @@ def translate_notebook(nb, catalog: Catalog, name: str):
     nb = copy.deepcopy(nb)
     for index, cell in enumerate(nb.cells):
         try:
-            if cell.cell_type == "markdown":
-                cell.source = catalog.markdown(cell.source)
-            elif cell.cell_type == "code":
-                for out in cell.get("outputs", []):
-                    _output(out, catalog)
+            translate_cell(cell, catalog)
         except MissingTranslation as exc:
             raise TranslationError(
                 f"{name}: cell {index}: {exc} (run python tools/i18n.py update, then translate "

@@ -102,11 +102,11 @@ def catalog_path() -> Path:
 def catalog() -> Catalog:
     """The Japanese catalog, read once (empty if it cannot be read: English is printed then)."""
     try:
-        return load_catalog(catalog_path(), name="servo-z-analyse")
+        return load_catalog(catalog_path())
     except (OSError, ValueError, ImportError):
         if STRICT:
             raise
-        return Catalog({}, name="servo-z-analyse")
+        return Catalog({})
 
 
 def display_width(text: str) -> int:

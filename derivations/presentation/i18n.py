@@ -55,6 +55,8 @@ __all__ = [
     "load_catalog",
     "generated_units",
     "latex_units",
+    "Recorder",
+    "VERBATIM",
     "JAPANESE",
 ]
 
@@ -68,6 +70,8 @@ _TOKENS = {
     "text": re.compile(f"({_MATH})|({_CODE})|({_NUMBER})", re.S),
     "message": re.compile(f"({_MATH})|({_CODE})|({_QUOTED})|({_PATH})|({_NUMBER})", re.S),
 }
+#: Math and inline code: kept character for character by every translation.
+VERBATIM = re.compile(f"{_MATH}|{_CODE}", re.S)
 _PLACEHOLDER = re.compile(r"\{(\d+)\}")
 _WORD = re.compile(r"[A-Za-z]{2,}")
 _URL = re.compile(r"https?://\S+")
@@ -155,10 +159,9 @@ class Catalog:
     refused like missing ones, with their own reason.
     """
 
-    def __init__(self, entries: Mapping[str, str], fuzzy: Iterable[str] = (), name: str = ""):
+    def __init__(self, entries: Mapping[str, str], fuzzy: Iterable[str] = ()):
         self.entries = dict(entries)
         self.fuzzy = set(fuzzy)
-        self.name = name
 
     def lookup(self, msgid: str) -> str:
         """The translation of a catalog key (a paragraph or a template); raises MissingTranslation."""
@@ -181,9 +184,9 @@ class Catalog:
 
     def generated(self, text: str, kind: str = "text") -> str:
         """The translation of a generated text, its numbers and math filled in from ``text``."""
-        if not needs_translation(text if kind == "text" else template_of(text, kind)[0]):
-            return text
         template, values = template_of(text, kind)
+        if not needs_translation(template):
+            return text
         return fill(self.lookup(template), values)
 
     def generated_markdown(self, markdown: str) -> str:
@@ -207,12 +210,49 @@ class Catalog:
         )
 
 
+class Recorder(Catalog):
+    r"""A catalog that answers every lookup with the English and records what was looked up.
+
+    Run any translation through it to learn which entries that translation
+    needs: ``units`` holds ``(catalog key, text, generated?)`` in order, the
+    key being the text itself for static text and its template for
+    generated text.
+
+    >>> r = Recorder()
+    >>> r.generated_markdown("| run | T |\n|---|---|\n| settles in 5 samples | 0.1 |")
+    '| run | T |\n|---|---|\n| settles in 5 samples | 0.1 |'
+    >>> [key for key, _, _ in r.units]
+    ['run', 'settles in {1} samples']
+    """
+
+    def __init__(self):
+        super().__init__({})
+        self.units: list[tuple[str, str, bool]] = []
+
+    def static(self, text: str) -> str:
+        if needs_translation(text):
+            self.units.append((text, text, False))
+        return text
+
+    def generated(self, text: str, kind: str = "text") -> str:
+        template, _ = template_of(text, kind)
+        if needs_translation(template):
+            self.units.append((template, text, True))
+        return text
+
+    def lookup(self, msgid: str) -> str:
+        self.units.append((msgid, msgid, True))
+        return msgid
+
+
 _LATEX_TEXT = re.compile(r"(\\(?:text|mathrm|textrm)\{)([^{}]*)\}")
 
 
 def latex_units(latex: str) -> list[str]:
     """The texts inside ``\\text{...}`` of typeset math that :meth:`Catalog.latex` looks up."""
-    return [m.group(2) for m in _LATEX_TEXT.finditer(latex) if needs_translation(m.group(2))]
+    recorder = Recorder()
+    recorder.latex(latex)
+    return [text for _, text, _ in recorder.units]
 
 
 def _is_table(block: str) -> bool:
@@ -242,18 +282,12 @@ def _map_row(row: str, func) -> str:
 
 def generated_units(markdown: str) -> list[str]:
     """The texts of generated Markdown that :meth:`Catalog.generated_markdown` looks up."""
-    units = []
-    for block in paragraphs(markdown):
-        if _is_table(block):
-            for row in block.splitlines():
-                if not _SEPARATOR.match(row.strip()):
-                    units.extend(_cells(row))
-        else:
-            units.append(block)
-    return [u for u in units if needs_translation(u)]
+    recorder = Recorder()
+    recorder.generated_markdown(markdown)
+    return [text for _, text, _ in recorder.units]
 
 
-def load_catalog(paths: Path | Iterable[Path], name: str = "") -> Catalog:
+def load_catalog(paths: Path | Iterable[Path]) -> Catalog:
     """A :class:`Catalog` from one or more PO files (entries without translation are left out)."""
     import polib  # noqa: PLC0415
 
@@ -268,4 +302,4 @@ def load_catalog(paths: Path | Iterable[Path], name: str = "") -> Catalog:
                 fuzzy.add(entry.msgid)
             elif entry.msgstr:
                 entries[entry.msgid] = entry.msgstr
-    return Catalog(entries, fuzzy, name=name)
+    return Catalog(entries, fuzzy)
