@@ -558,6 +558,9 @@ def _parse(argv):
         p.error(f"--jobs must be at least 1, got {args.jobs}")
     if args.out.exists() and not args.out.is_dir():
         p.error(f"--out {args.out} exists and is not a folder")
+    for folder in (args.notebooks_out, args.notebooks_out / "ja"):
+        if folder.exists() and not folder.is_dir():
+            p.error(f"--notebooks-out: {folder} exists and is not a folder")
     paths = [
         (n if n.exists() or n.parent != Path(".") else run_notebooks.NOTEBOOKS / n).resolve()
         for n in args.notebooks

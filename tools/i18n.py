@@ -79,9 +79,21 @@ def handout_units() -> list[tuple[str, str, bool]]:
     return [(t, "build_handouts.py", "{" in t) for t in build_handouts.HANDOUT_TEXTS]
 
 
+class CatalogError(ValueError):
+    """A catalog or notebook that cannot be read; the message names the file."""
+
+
+def _read_po(path: Path) -> polib.POFile:
+    try:
+        return polib.pofile(str(path))
+    except (OSError, ValueError) as exc:
+        reason = " ".join(str(exc).split()) or type(exc).__name__
+        raise CatalogError(f"{_rel(path)}: not a readable PO file ({reason})") from None
+
+
 def merge(path: Path, units: list[tuple[str, str, bool]], title: str) -> tuple[int, int, int]:
     """Update one catalog; returns (kept, fuzzy, new)."""
-    old = polib.pofile(str(path)) if path.exists() else polib.POFile()
+    old = _read_po(path) if path.exists() else polib.POFile()
     previous = {e.msgid: e for e in old if not e.obsolete}
     po = polib.POFile(wrapwidth=78)
     po.metadata = {
@@ -137,7 +149,11 @@ def catalogs() -> list[tuple[Path, list[tuple[str, str, bool]], str]]:
     """Every catalog with the units it must hold."""
     out = []
     for nb_path in sorted(NOTEBOOKS.glob("[0-9][0-9]_*.ipynb")):
-        nb = nbformat.read(nb_path, as_version=4)
+        try:
+            nb = nbformat.read(nb_path, as_version=4)
+        except (OSError, ValueError, nbformat.ValidationError) as exc:
+            reason = " ".join(str(exc).split())[:200]
+            raise CatalogError(f"{_rel(nb_path)}: not a readable notebook ({reason})") from None
         out.append((LOCALE / LANGUAGE / f"{nb_path.stem}.po", notebook_units(nb), nb_path.name))
     out.append((HANDOUT_CATALOG, handout_units(), "the handouts' title block and notes"))
     return out
@@ -186,8 +202,12 @@ def problems(path: Path) -> list[str]:
     """Untranslated, fuzzy and malformed entries of one catalog, one line each."""
     if not path.exists():
         return [f"{_rel(path)}: missing (run: python tools/i18n.py update)"]
+    try:
+        po = _read_po(path)
+    except CatalogError as exc:
+        return [str(exc)]
     lines = []
-    for e in polib.pofile(str(path)):
+    for e in po:
         if e.obsolete:
             continue
         shown = e.msgid.replace("\n", " ")[:100]
@@ -215,6 +235,14 @@ def main(argv=None) -> int:
     p.add_argument("command", choices=["update", "check", "stats"])
     p.add_argument("catalogs", nargs="*", type=Path, help="check: only these PO files")
     args = p.parse_args(argv)
+    try:
+        return _run(args)
+    except CatalogError as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 2
+
+
+def _run(args) -> int:
     if args.command == "update":
         for path, units, title in catalogs():
             kept, fuzzy, new = merge(path, units, title)

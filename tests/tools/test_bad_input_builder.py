@@ -228,6 +228,25 @@ def test_bad_timeout_option(main, argv, message, capsys):
     assert info.value.code == 2 and message in capsys.readouterr().err
 
 
+@pytest.mark.parametrize(
+    "argv, message",
+    [
+        (["--lang", "fr"], "--lang: expected en, ja or en,ja, got 'fr'"),
+        (["--lang", ","], "--lang: expected en, ja or en,ja"),
+        (["--notebooks-out", "{file}"], "--notebooks-out: {file} exists and is not a folder"),
+        (["--notebooks-out", "{dir}"], "--notebooks-out: {dir}/ja exists and is not a folder"),
+    ],
+)
+def test_bad_language_options(argv, message, tmp_path, capsys):
+    (tmp_path / "file").write_text("x")
+    (tmp_path / "d").mkdir()
+    (tmp_path / "d" / "ja").write_text("x")
+    names = {"file": str(tmp_path / "file"), "dir": str(tmp_path / "d")}
+    with pytest.raises(SystemExit) as info:
+        build_handouts.main([a.format(**names) for a in argv])
+    assert info.value.code == 2 and message.format(**names) in capsys.readouterr().err
+
+
 # --- --stored with a saved error output (fast: refused before typesetting) ----------------
 
 

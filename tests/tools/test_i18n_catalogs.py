@@ -111,3 +111,18 @@ def test_well_formed_translations_pass():
     assert i18n.malformed(long, long, keep_english=True) == []
     quoted = "The report writes 「定常ゲイン．」 here."
     assert i18n.malformed(quoted, "報告書は「定常ゲイン．」と書く。") == []
+
+
+def test_unreadable_catalogs_are_named_not_tracebacks(tmp_path, monkeypatch, capsys):
+    broken, garbled = tmp_path / "broken.po", tmp_path / "garbled.po"
+    broken.write_text('msgid "a"\nmsgstr\n"oops', encoding="utf-8")
+    garbled.write_bytes(b"msgid \xff\xfe")
+    assert i18n.main(["check", str(broken), str(garbled)]) == 1
+    out = capsys.readouterr().out.splitlines()
+    assert len(out) == 2 and all("not a readable PO file" in line for line in out)
+    assert "broken.po" in out[0] and "garbled.po" in out[1]
+    monkeypatch.setattr(i18n, "catalogs", lambda: [(broken, [("x", "cell 0", False)], "t")])
+    assert i18n.main(["update"]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith("error: ") and "broken.po: not a readable PO file" in err
+    assert "Traceback" not in err
