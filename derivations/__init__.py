@@ -29,13 +29,30 @@ The package has three layers, each a folder:
 * **presentation** (:mod:`derivations.presentation`): figures and notebook
   helpers (matplotlib, imported on demand).
 
+Every refusal is a type from :mod:`derivations.errors` (exported here too).
+
 Every name in ``__all__`` can be imported from ``derivations`` directly.
 """
 
 from importlib import import_module as _import_module
 
-from .bilinear import UnitCircleRootError, bilinear
+from .bilinear import bilinear
 from .closed_loop import characteristic_polynomial, closed_loop, difference_equation
+from .errors import (
+    DecodeError,
+    IdentificationError,
+    IllPosedLoopError,
+    InternalStabilityWarning,
+    InvalidArgumentError,
+    InvalidTypeError,
+    MissingDependencyError,
+    MissingTranslation,
+    NotExactError,
+    QualityWarning,
+    RunFormatError,
+    ServoZError,
+    UnitCircleRootError,
+)
 from .inverse_z import inverse_z
 from .jury import jury_conditions, jury_table
 from .numeric import evaluate_sequence
@@ -54,12 +71,9 @@ _LAZY = {
     "step_metrics": ".metrics",
     "Estimate": ".lab.identification",
     "Identification": ".lab.identification",
-    "IdentificationError": ".lab.identification",
-    "QualityWarning": ".lab.identification",
     "identify": ".lab.identification",
     "predicted_limit_cycle": ".lab.limit_cycle",
     "Run": ".lab.runs",
-    "RunFormatError": ".lab.runs",
     "bundled_runs": ".lab.runs",
     "load_run": ".lab.runs",
     "ServoModel": ".lab.servo_model",
@@ -99,13 +113,22 @@ def __dir__():
 __all__ = [
     "DID_NOT_RISE",
     "DID_NOT_SETTLE",
+    "DecodeError",
     "Estimate",
     "Identification",
     "IdentificationError",
+    "IllPosedLoopError",
+    "InternalStabilityWarning",
+    "InvalidArgumentError",
+    "InvalidTypeError",
+    "MissingDependencyError",
+    "MissingTranslation",
+    "NotExactError",
     "QualityWarning",
     "Run",
     "RunFormatError",
     "ServoModel",
+    "ServoZError",
     "SimulatedRun",
     "StepMetrics",
     "UnitCircleRootError",

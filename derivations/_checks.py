@@ -13,6 +13,8 @@ import numbers
 
 import sympy as sp
 
+from .errors import InvalidArgumentError, InvalidTypeError
+
 __all__ = [
     "as_expr",
     "as_symbol",
@@ -32,19 +34,21 @@ def as_expr(value, name: str) -> sp.Expr:
         expr = value
     else:
         if isinstance(value, str):
-            raise TypeError(
+            raise InvalidTypeError(
                 f"{name} must be a SymPy expression or a number, not the string "
                 f"{value!r}; build it with sympy symbols (sp.Symbol('s'))"
             )
         try:
             expr = sp.sympify(value, strict=True)
         except (sp.SympifyError, TypeError, ValueError) as exc:
-            raise TypeError(
+            raise InvalidTypeError(
                 f"{name} must be a SymPy expression or a number, got "
                 f"{type(value).__name__}: {value!r}"
             ) from exc
     if not isinstance(expr, sp.Expr):
-        raise TypeError(f"{name} must be a SymPy expression, got {type(expr).__name__}: {expr}")
+        raise InvalidTypeError(
+            f"{name} must be a SymPy expression, got {type(expr).__name__}: {expr}"
+        )
     check_finite(expr, name)
     return expr
 
@@ -61,7 +65,7 @@ def shorten(expr, limit: int = 160) -> str:
 def as_symbol(value, name: str) -> sp.Symbol:
     """Return ``value`` if it is a SymPy symbol, else raise ``TypeError``."""
     if not isinstance(value, sp.Symbol):
-        raise TypeError(
+        raise InvalidTypeError(
             f"{name} must be a SymPy Symbol (e.g. sp.Symbol('{name}')), got "
             f"{type(value).__name__}: {value!r}"
         )
@@ -77,23 +81,25 @@ def finite_real(value, name: str) -> float:
     import numpy as np  # noqa: PLC0415  (importing derivations stays free of numpy)
 
     if isinstance(value, (str, bytes)):
-        raise TypeError(f"{name} must be a number, not the string {value!r}")
+        raise InvalidTypeError(f"{name} must be a number, not the string {value!r}")
     if isinstance(value, bool) or value is None:
-        raise TypeError(f"{name} must be a number, got {value!r}")
+        raise InvalidTypeError(f"{name} must be a number, got {value!r}")
     if isinstance(value, np.ndarray):
         if value.shape != ():
-            raise TypeError(f"{name} must be a single number, got an array of shape {value.shape}")
+            raise InvalidTypeError(
+                f"{name} must be a single number, got an array of shape {value.shape}"
+            )
         value = value[()]
     if isinstance(value, sp.Basic):
         if not (value.is_number and value.is_real):
-            raise ValueError(f"{name} must be a finite real number, got {value}")
+            raise InvalidArgumentError(f"{name} must be a finite real number, got {value}")
         value = float(value) if value.is_finite else float("nan")
     elif isinstance(value, (int, float, np.integer, np.floating)):
         value = float(value)
     else:
-        raise TypeError(f"{name} must be a number, got {type(value).__name__}: {value!r}")
+        raise InvalidTypeError(f"{name} must be a number, got {type(value).__name__}: {value!r}")
     if not math.isfinite(value):
-        raise ValueError(f"{name} must be a finite number, got {value}")
+        raise InvalidArgumentError(f"{name} must be a finite number, got {value}")
     return value
 
 
@@ -108,7 +114,7 @@ def check_contains(expr: sp.Expr, var: sp.Symbol, name: str) -> None:
         return
     namesakes = [v for v in expr.free_symbols if v.name == var.name]
     if namesakes:
-        raise ValueError(
+        raise InvalidArgumentError(
             f"{name} = {shorten(expr)} contains a symbol named {var.name} that is not the "
             f"variable {var}: their assumptions differ ({namesakes[0].assumptions0} against "
             f"{var.assumptions0}); build both with the same sp.Symbol"
@@ -118,7 +124,7 @@ def check_contains(expr: sp.Expr, var: sp.Symbol, name: str) -> None:
         for f in sp.Mul.make_args(expr)
     ):
         return
-    raise ValueError(
+    raise InvalidArgumentError(
         _wrong_variable_message(expr, var, f"{name} = {shorten(expr)}")
         + " (only a constant gain may be free of it)"
     )
@@ -127,7 +133,7 @@ def check_contains(expr: sp.Expr, var: sp.Symbol, name: str) -> None:
 def check_finite(expr: sp.Expr, name: str) -> None:
     """Reject NaN and infinities anywhere inside ``expr``."""
     if expr.has(sp.nan, sp.zoo, sp.oo, -sp.oo):
-        raise ValueError(f"{name} contains a non-finite number (nan or infinity): {expr}")
+        raise InvalidArgumentError(f"{name} contains a non-finite number (nan or infinity): {expr}")
 
 
 def check_period(T, name: str = "T") -> sp.Expr:
@@ -140,14 +146,14 @@ def check_period(T, name: str = "T") -> sp.Expr:
     T = as_expr(T, name)
     if T.is_number:
         if not T.is_real:
-            raise ValueError(f"sampling period {name} must be a real number, got {T}")
+            raise InvalidArgumentError(f"sampling period {name} must be a real number, got {T}")
         if not T.is_positive:
-            raise ValueError(f"sampling period {name} must be positive, got {name} = {T}")
+            raise InvalidArgumentError(f"sampling period {name} must be positive, got {name} = {T}")
         return T
     if T.is_positive is False or T.is_nonpositive:
-        raise ValueError(f"sampling period {name} must be positive, got {name} = {T}")
+        raise InvalidArgumentError(f"sampling period {name} must be positive, got {name} = {T}")
     if not T.is_positive:
-        raise ValueError(
+        raise InvalidArgumentError(
             f"sampling period {name} = {T} is not known to be positive; declare its "
             f"symbols positive, e.g. sp.Symbol('{T}', positive=True)"
         )
@@ -157,13 +163,15 @@ def check_period(T, name: str = "T") -> sp.Expr:
 def check_delay(delay, name: str = "delay") -> int:
     """Check that a computation delay is a non-negative whole number of samples."""
     if isinstance(delay, bool) or not isinstance(delay, (numbers.Integral, sp.Integer)):
-        raise TypeError(
+        raise InvalidTypeError(
             f"{name} must be a non-negative integer number of samples, got "
             f"{type(delay).__name__}: {delay!r}"
         )
     delay = int(delay)
     if delay < 0:
-        raise ValueError(f"{name} must be a non-negative integer number of samples, got {delay}")
+        raise InvalidArgumentError(
+            f"{name} must be a non-negative integer number of samples, got {delay}"
+        )
     return delay
 
 
@@ -197,13 +205,13 @@ def as_polynomial(expr, var: sp.Symbol, name: str = "poly", *, min_degree: int =
         expr = expr.as_expr()
     expr = as_expr(expr, name)
     if var not in expr.free_symbols:
-        raise ValueError(_wrong_variable_message(expr, var, f"{name} = {expr}"))
+        raise InvalidArgumentError(_wrong_variable_message(expr, var, f"{name} = {expr}"))
     expr = sp.expand(expr)
     if not expr.is_polynomial(var):
-        raise ValueError(f"{name} = {expr} is not a polynomial in {var}")
+        raise InvalidArgumentError(f"{name} = {expr} is not a polynomial in {var}")
     poly = sp.Poly(expr, var)
     if poly.degree() < min_degree:
-        raise ValueError(
+        raise InvalidArgumentError(
             f"{name} = {expr} has degree {poly.degree()} in {var}; need >= {min_degree}"
         )
     return poly
@@ -218,10 +226,10 @@ def as_rational_function(expr, var: sp.Symbol, name: str) -> tuple[sp.Poly, sp.P
     var = as_symbol(var, "variable")
     expr = as_expr(expr, name)
     if not expr.is_rational_function(var):
-        raise ValueError(f"{name} = {expr} is not a rational function of {var}")
+        raise InvalidArgumentError(f"{name} = {expr} is not a rational function of {var}")
     num, den = sp.fraction(sp.cancel(sp.together(expr)))
     if den == 0:
-        raise ValueError(f"{name} = {expr} has a zero denominator")
+        raise InvalidArgumentError(f"{name} = {expr} has a zero denominator")
     return sp.Poly(num, var), sp.Poly(den, var)
 
 

@@ -31,6 +31,7 @@ import mpmath
 import sympy as sp
 
 from ._checks import as_expr
+from .errors import InvalidArgumentError, InvalidTypeError
 
 __all__ = ["Constants", "abstract_constants", "certified_sign"]
 
@@ -180,12 +181,12 @@ def _abstract(expr, consts: Constants, variables) -> sp.Expr:
     if expr.is_Rational or expr.is_Symbol:
         return expr
     if isinstance(expr, (sp.Piecewise, sp.core.relational.Relational, sp.Lambda, sp.RootSum)):
-        raise TypeError(f"cannot treat {type(expr).__name__} as a coefficient")
+        raise InvalidTypeError(f"cannot treat {type(expr).__name__} as a coefficient")
     if _is_polynomial_node(expr):
         return expr.func(*[_abstract(a, consts, variables) for a in expr.args])
     if variables and expr.has(*variables):
         free = expr.free_symbols & variables
-        raise ValueError(
+        raise InvalidArgumentError(
             f"{expr} is not a rational function of {', '.join(sorted(map(str, free)))}"
         )
     if expr.is_Number or expr is sp.I:  # I stays: SymPy's Gaussian domains know I**2 = -1

@@ -31,6 +31,7 @@ from dataclasses import dataclass
 import sympy as sp
 
 from ._checks import shorten
+from .errors import InvalidArgumentError, NotExactError
 
 __all__ = ["Roots", "root_structures", "FORMS"]
 
@@ -125,7 +126,9 @@ def root_structures(fraction, consts, form: str = "auto", complex_coefficients: 
     [(True, [(2,), ((0, 1),)])]
     """
     if form not in FORMS:
-        raise ValueError(f"form must be one of {', '.join(map(repr, FORMS))}, got {form!r}")
+        raise InvalidArgumentError(
+            f"form must be one of {', '.join(map(repr, FORMS))}, got {form!r}"
+        )
     fixed: list = []
     undecided: list = []  # (position, quadratic, discriminant)
     for position, (q, _) in enumerate(fraction.factors):
@@ -148,7 +151,7 @@ def root_structures(fraction, consts, form: str = "auto", complex_coefficients: 
             disc = quadratic_discriminant(q)
             sign = consts.sign(disc)
             if sign == 0:
-                raise ValueError(
+                raise InvalidArgumentError(
                     f"the factor {consts.restore(q.as_expr())} has a double root at the true "
                     "values of its constants although its coefficients do not show it; "
                     "simplify them (e.g. sp.nsimplify) and try again"
@@ -175,9 +178,9 @@ def root_structures(fraction, consts, form: str = "auto", complex_coefficients: 
     return structures
 
 
-def _no_radicals(q: sp.Poly, consts=None) -> ValueError:
+def _no_radicals(q: sp.Poly, consts=None) -> NotExactError:
     shown = consts.restore(q.as_expr()) if consts is not None else q.as_expr()
-    return ValueError(
+    return NotExactError(
         f"the factor {shorten(shown)} of degree {q.degree()} has symbolic, transcendental or "
         "complex coefficients: servo-z writes explicit roots only for factors of degree <= 2 "
         "and for numeric rational factors (Cardano's and Ferrari's radicals with such "

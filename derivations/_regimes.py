@@ -31,6 +31,7 @@ import sympy as sp
 from ._checks import shorten
 from ._poles import root_structures
 from ._root_separation import certified_simple_roots
+from .errors import InvalidArgumentError
 
 __all__ = ["by_pole_structure"]
 
@@ -96,11 +97,11 @@ def _solve(equation: sp.Expr, consts, prefer: Sequence[sp.Symbol]):
     restored = consts.restore(equation)
     if sign == 0 or not params:
         if sign == 0:
-            raise ValueError(
+            raise InvalidArgumentError(
                 f"the root structure is degenerate: {shorten(restored)} vanishes at the true values of "
                 "its constants; simplify the coefficients (e.g. sp.nsimplify) and try again"
             )
-        raise ValueError(
+        raise InvalidArgumentError(
             f"cannot decide whether {shorten(restored)} is zero, which decides the pole structure; "
             "substitute numbers for its symbols"
         )
@@ -118,7 +119,7 @@ def _solve(equation: sp.Expr, consts, prefer: Sequence[sp.Symbol]):
         if any(isinstance(v, sp.CRootOf) for v in solutions):
             continue
         return [(sym, v) for v in solutions if sym not in v.free_symbols]
-    raise ValueError(
+    raise InvalidArgumentError(
         f"the pole structure changes where {shorten(restored)} = 0, which cannot be solved in "
         f"closed form for {', '.join(sorted(str(s) for s in params))} (degree "
         f"{max(sp.degree(equation, p) for p in params)}); substitute numbers for them"

@@ -23,13 +23,14 @@ from __future__ import annotations
 import sympy as sp
 
 from ._exp_sign import sign_for_positive
+from .errors import InvalidArgumentError
 from .jury import next_jury_row
 
 __all__ = ["symbolic_stable_set"]
 
 
-def _fail(message: str) -> ValueError:
-    return ValueError(
+def _fail(message: str) -> InvalidArgumentError:
+    return InvalidArgumentError(
         f"{message}; substitute numbers for the plant's symbols (e.g. .subs({{T: 0.1, tau: 0.2}}))"
     )
 

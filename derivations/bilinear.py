@@ -15,6 +15,7 @@ from __future__ import annotations
 import sympy as sp
 
 from . import _checks
+from .errors import InvalidArgumentError, UnitCircleRootError
 
 __all__ = ["bilinear", "MAPPINGS", "UnitCircleRootError"]
 
@@ -23,15 +24,6 @@ MAPPINGS = {
     "standard": (lambda w: (1 + w) / (1 - w), lambda w: 1 - w),
     "report": (lambda w: (w + 1) / (w - 1), lambda w: w - 1),
 }
-
-
-class UnitCircleRootError(ValueError):
-    """The polynomial has a root at z = -1 (standard map) or z = 1 (the report's map).
-
-    That root is sent to w = infinity, so the w-plane polynomial loses a
-    degree and a Routh--Hurwitz test of what is left would not see it.  The
-    polynomial is not Schur-stable.
-    """
 
 
 def bilinear(poly, z, w, mapping="standard"):
@@ -64,11 +56,11 @@ def bilinear(poly, z, w, mapping="standard"):
     T*g*s**2 + T*g + s*(-2*T*g + 2) + 2
     """
     if mapping not in MAPPINGS:
-        raise ValueError(f"mapping must be one of {sorted(MAPPINGS)}, got {mapping!r}")
+        raise InvalidArgumentError(f"mapping must be one of {sorted(MAPPINGS)}, got {mapping!r}")
     w = _checks.as_symbol(w, "w")
     p = _checks.as_polynomial(_checks.exact(poly, "poly"), z, "poly")
     if w in p.free_symbols:
-        raise ValueError(f"poly already contains the w-plane variable {w}")
+        raise InvalidArgumentError(f"poly already contains the w-plane variable {w}")
     z_of_w, clear = MAPPINGS[mapping]
     n = p.degree()
     pole = -1 if mapping == "standard" else 1

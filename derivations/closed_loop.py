@@ -12,6 +12,7 @@ import sympy as sp
 from . import _checks
 from ._constants import abstract_constants
 from ._fraction import split_fraction
+from .errors import InvalidArgumentError
 
 __all__ = ["closed_loop", "characteristic_polynomial", "difference_equation"]
 
@@ -29,10 +30,10 @@ def _loop_parts(C, G, z):
     (Ca, Ga), consts = abstract_constants([C, G], variables={z})
     num, den = (sp.Mul(*parts) for parts in zip(*(sp.fraction(sp.together(e)) for e in (Ca, Ga))))
     if not (num.is_polynomial(z) and den.is_polynomial(z)):
-        raise ValueError(f"C*G = {C * G} is not a rational function of {z}")
+        raise InvalidArgumentError(f"C*G = {C * G} is not a rational function of {z}")
     fraction = split_fraction(num, den, z)
     if fraction.numerator.is_zero:
-        raise ValueError("the loop gain C*G is zero: there is no feedback loop")
+        raise InvalidArgumentError("the loop gain C*G is zero: there is no feedback loop")
     denominator = sp.Poly(sp.expand(fraction.denominator_expr()), z)
     return z, fraction.numerator, denominator, consts
 
@@ -68,7 +69,9 @@ def characteristic_polynomial(C, G, z):
     z, num, den, consts = _loop_parts(C, G, z)
     poly = sp.Poly(den.as_expr() + num.as_expr(), z)
     if poly.degree() < 1:
-        raise ValueError(f"the loop C*G = {C * G} gives a constant characteristic polynomial")
+        raise InvalidArgumentError(
+            f"the loop C*G = {C * G} gives a constant characteristic polynomial"
+        )
     return consts.restore(sp.expand(poly.as_expr() / _leading_factor(poly, consts)))
 
 
@@ -111,7 +114,9 @@ def difference_equation(H, z, k, y=sp.Function("y"), u=sp.Function("u")):
     k = _checks.as_symbol(k, "k")
     num, den = _checks.as_rational_function(_checks.exact(H, "H"), z, "H")
     if num.degree() > den.degree():
-        raise ValueError(f"H = {H} is improper: the difference equation would not be causal")
+        raise InvalidArgumentError(
+            f"H = {H} is improper: the difference equation would not be causal"
+        )
     n, lc = den.degree(), den.LC()
     rhs = -sp.Add(*(c / lc * y(k - (n - i)) for (i,), c in den.terms() if i < n))
     rhs += sp.Add(*(c / lc * u(k - (n - i)) for (i,), c in num.terms()))

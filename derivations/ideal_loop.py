@@ -29,6 +29,7 @@ import math
 import numpy as np
 
 from ._checks import check_delay
+from .errors import InvalidArgumentError
 from .metrics import step_metrics
 
 __all__ = ["loop_poles", "spectral_radius", "ideal_step", "metrics_against_gain"]
@@ -63,7 +64,7 @@ def ideal_step(x: float, n: int, delay: int = 1, r: float = 1.0) -> np.ndarray:
     """
     d = check_delay(delay)
     if n < 0:
-        raise ValueError(f"n must be >= 0, got {n}")
+        raise InvalidArgumentError(f"n must be >= 0, got {n}")
     y = np.zeros(n + 1)
     for k in range(n):
         e = r - y[k - d] if k >= d else 0.0  # nothing computed before k = d

@@ -36,6 +36,7 @@ from ._fraction import split_fraction
 from ._laurent import local_coefficients
 from ._poles import FORMS
 from ._regimes import by_pole_structure
+from .errors import InvalidArgumentError
 
 __all__ = ["inverse_z", "tidy"]
 
@@ -208,23 +209,25 @@ def inverse_z(F, z, k, form="auto"):
     z = _checks.as_symbol(z, "z")
     k = _checks.as_symbol(k, "k")
     if k == z:
-        raise ValueError(f"k must be a symbol other than z = {z}")
+        raise InvalidArgumentError(f"k must be a symbol other than z = {z}")
     F = _checks.exact(F, "F")
     if form not in FORMS:
-        raise ValueError(f"form must be one of {', '.join(map(repr, FORMS))}, got {form!r}")
+        raise InvalidArgumentError(
+            f"form must be one of {', '.join(map(repr, FORMS))}, got {form!r}"
+        )
     if k in F.free_symbols:
-        raise ValueError(f"F = {F} contains the sample index {k}")
+        raise InvalidArgumentError(f"F = {F} contains the sample index {k}")
     _checks.check_contains(F, z, "F")
     (F,), restore = _checks.real_symbols([F], exclude={z})  # parameters are real
     (F_abstract,), consts = abstract_constants([F], variables={z})
     num, den = sp.fraction(sp.together(F_abstract))
     if not (num.is_polynomial(z) and den.is_polynomial(z)):
-        raise ValueError(f"F = {F} is not a rational function of {z}")
+        raise InvalidArgumentError(f"F = {F} is not a rational function of {z}")
     fraction = split_fraction(num, den, z)
     if fraction.numerator.is_zero:
         return sp.Integer(0)
     if fraction.numerator.degree() > fraction.degree:
-        raise ValueError(
+        raise InvalidArgumentError(
             f"F = {F} is improper (numerator degree {fraction.numerator.degree()} > denominator "
             f"degree {fraction.degree} in {z}): it is not the z-transform of a causal sequence"
         )

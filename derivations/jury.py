@@ -16,6 +16,7 @@ from __future__ import annotations
 import sympy as sp
 
 from . import _checks
+from .errors import InvalidArgumentError
 
 __all__ = ["jury_table", "jury_conditions", "next_jury_row"]
 
@@ -24,7 +25,7 @@ def _descending(poly, z, name="poly"):
     p = _checks.as_polynomial(_checks.exact(poly, name), z, name)
     coeffs = p.all_coeffs()  # a_0 ... a_n
     if any(c.has(sp.I) or c.is_extended_real is False for c in coeffs):
-        raise ValueError(
+        raise InvalidArgumentError(
             f"{name} = {p.as_expr()} has complex coefficients: Jury's conditions are for real "
             "ones; is_schur_stable decides a complex polynomial with numbers (Schur-Cohn)"
         )
@@ -32,7 +33,7 @@ def _descending(poly, z, name="poly"):
     if lead.is_negative:
         coeffs = [-c for c in coeffs]
     elif not lead.is_positive:
-        raise ValueError(
+        raise InvalidArgumentError(
             f"the leading coefficient {lead} of {p.as_expr()} must have a known sign "
             f"for the Jury test; declare its symbols positive"
         )

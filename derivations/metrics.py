@@ -28,6 +28,7 @@ from dataclasses import asdict, dataclass
 import numpy as np
 
 from . import _checks
+from .errors import InvalidArgumentError, InvalidTypeError
 
 __all__ = [
     "StepMetrics",
@@ -53,7 +54,7 @@ class Verdict:
     >>> DID_NOT_SETTLE * 2
     Traceback (most recent call last):
     ...
-    TypeError: 'did not settle' is a verdict, not a number: no arithmetic on it
+    derivations.errors.InvalidTypeError: 'did not settle' is a verdict, not a number: no arithmetic on it
     """
 
     __slots__ = ("text",)
@@ -90,7 +91,7 @@ class Verdict:
         return (Verdict, (self.text,))
 
     def _refuse(self, *args, **kwargs):
-        raise TypeError(f"{self.text!r} is a verdict, not a number: no arithmetic on it")
+        raise InvalidTypeError(f"{self.text!r} is a verdict, not a number: no arithmetic on it")
 
     __add__ = __radd__ = __sub__ = __rsub__ = __mul__ = __rmul__ = _refuse
     __truediv__ = __rtruediv__ = __floordiv__ = __rfloordiv__ = _refuse
@@ -131,22 +132,24 @@ def _validate(t, y, r, band):
     t = np.asarray(t, dtype=float)
     y = np.asarray(y, dtype=float)
     if t.ndim != 1 or y.ndim != 1 or len(t) != len(y):
-        raise ValueError(
+        raise InvalidArgumentError(
             f"t and y must be 1-D arrays of equal length, got shapes {t.shape} and {y.shape}"
         )
     if len(t) < 2:
-        raise ValueError("need at least two samples")
+        raise InvalidArgumentError("need at least two samples")
     if not (np.all(np.isfinite(t)) and np.all(np.isfinite(y))):
-        raise ValueError("t and y must be finite (no nan or inf)")
+        raise InvalidArgumentError("t and y must be finite (no nan or inf)")
     if np.any(np.diff(t) <= 0):
         i = int(np.nonzero(np.diff(t) <= 0)[0][0])
-        raise ValueError(
+        raise InvalidArgumentError(
             f"t must be strictly increasing (t[{i}] = {t[i]}, t[{i + 1}] = {t[i + 1]})"
         )
     r = _checks.finite_real(r, "reference r")
     band = _checks.finite_real(band, "band")
     if not (0 < band < 1):
-        raise ValueError(f"band must be between 0 and 1 (a fraction, 0.05 = 5 %), got {band}")
+        raise InvalidArgumentError(
+            f"band must be between 0 and 1 (a fraction, 0.05 = 5 %), got {band}"
+        )
     return t, y, r, band
 
 
@@ -188,10 +191,14 @@ def step_metrics(t, y, r, band=0.05, *, final=None, convention="servo-z") -> Ste
     did not settle
     """
     if convention not in ("servo-z", "python-control"):
-        raise ValueError(f"convention must be 'servo-z' or 'python-control', got {convention!r}")
+        raise InvalidArgumentError(
+            f"convention must be 'servo-z' or 'python-control', got {convention!r}"
+        )
     if band is None:
         if convention != "python-control":
-            raise ValueError("band=None is only meaningful with convention='python-control'")
+            raise InvalidArgumentError(
+                "band=None is only meaningful with convention='python-control'"
+            )
         band = 0.02
     t, y, r, band = _validate(t, y, r, band)
     if final is not None:
@@ -202,7 +209,9 @@ def step_metrics(t, y, r, band=0.05, *, final=None, convention="servo-z") -> Ste
     y_f = float(r if final is None else final)
     step = y_f - y0
     if step == 0:
-        raise ValueError("the final value equals the start value: there is no step to measure")
+        raise InvalidArgumentError(
+            "the final value equals the start value: there is no step to measure"
+        )
     direction = 1.0 if step > 0 else -1.0
     i10 = _first_at_or_beyond(y, y0 + 0.1 * step, direction)
     i90 = _first_at_or_beyond(y, y0 + 0.9 * step, direction)
@@ -226,7 +235,7 @@ def step_metrics(t, y, r, band=0.05, *, final=None, convention="servo-z") -> Ste
 def _python_control(t, y, r, band, final):
     y_f = float(y[-1] if final is None else final)
     if y_f == 0:
-        raise ValueError("python-control's definitions need a non-zero final value")
+        raise InvalidArgumentError("python-control's definitions need a non-zero final value")
     sign = np.sign(y_f)
     i10 = _first_at_or_beyond(y, 0.1 * y_f, sign)
     i90 = _first_at_or_beyond(y, 0.9 * y_f, sign)

@@ -21,6 +21,7 @@ import mpmath
 import sympy as sp
 
 from . import _checks
+from .errors import InvalidArgumentError
 
 __all__ = ["evaluate_sequence"]
 
@@ -73,7 +74,9 @@ def evaluate_sequence(f, k, samples, dps: int = 30, subs: dict | None = None) ->
     """
     k = _checks.as_symbol(k, "k")
     if not isinstance(dps, int) or isinstance(dps, bool) or not 1 <= dps <= 10_000:
-        raise ValueError(f"dps must be an integer number of digits from 1 to 10000, got {dps!r}")
+        raise InvalidArgumentError(
+            f"dps must be an integer number of digits from 1 to 10000, got {dps!r}"
+        )
     f = sp.sympify(f)
     if subs:
         f = f.xreplace({sp.sympify(a): sp.sympify(b) for a, b in subs.items()})
@@ -92,7 +95,7 @@ def evaluate_sequence(f, k, samples, dps: int = 30, subs: dict | None = None) ->
             node.fun.expr.free_symbols - {k, node.fun.variables[0]}
         )
     if others:
-        raise ValueError(
+        raise InvalidArgumentError(
             f"f depends on {', '.join(sorted(map(str, others)))} besides {k}; give their values in subs"
         )
     out = []
@@ -128,7 +131,7 @@ def _collapse(f):
                 value = _decide(cond)
                 if value:
                     return _collapse(expr)
-        raise ValueError("no branch of the Piecewise holds for these values")
+        raise InvalidArgumentError("no branch of the Piecewise holds for these values")
     return f
 
 
@@ -143,7 +146,7 @@ def _decide(cond) -> bool:
         return certified_sign(cond.lhs - cond.rhs) == 1
     if isinstance(cond, sp.And):
         return all(_decide(c) for c in cond.args)
-    raise ValueError(f"cannot decide the condition {cond}")
+    raise InvalidArgumentError(f"cannot decide the condition {cond}")
 
 
 def _to_sympy(value):

@@ -20,6 +20,7 @@ import cmath
 import math
 
 from . import _checks
+from .errors import InvalidArgumentError, InvalidTypeError
 
 __all__ = [
     "continuous_equivalent",
@@ -32,13 +33,15 @@ __all__ = [
 def _pole(value) -> complex:
     """A pole as a Python complex: numbers (Python, numpy, SymPy) only, never strings."""
     if isinstance(value, (str, bytes, bool)) or value is None:
-        raise TypeError(f"pole must be a number, got {type(value).__name__}: {value!r}")
+        raise InvalidTypeError(f"pole must be a number, got {type(value).__name__}: {value!r}")
     try:
         p = complex(value)
     except (TypeError, ValueError):
-        raise TypeError(f"pole must be a number, got {type(value).__name__}: {value!r}") from None
+        raise InvalidTypeError(
+            f"pole must be a number, got {type(value).__name__}: {value!r}"
+        ) from None
     if not (math.isfinite(p.real) and math.isfinite(p.imag)):
-        raise ValueError(f"pole must be finite, got {value!r}")
+        raise InvalidArgumentError(f"pole must be finite, got {value!r}")
     return p
 
 
@@ -50,10 +53,10 @@ def continuous_equivalent(pole, T) -> complex:
     """
     T = _checks.finite_real(T, "T")
     if T <= 0:
-        raise ValueError(f"T must be positive, got {T}")
+        raise InvalidArgumentError(f"T must be positive, got {T}")
     p = _pole(pole)
     if p == 0:
-        raise ValueError("a pole at z = 0 has no continuous equivalent (s = -infinity)")
+        raise InvalidArgumentError("a pole at z = 0 has no continuous equivalent (s = -infinity)")
     return cmath.log(p) / T
 
 
@@ -87,7 +90,7 @@ def report_loop_polar(x) -> tuple[float, complex]:
     """
     x = _checks.finite_real(x, "x")
     if x <= 0:
-        raise ValueError(f"x = gT must be positive, got {x}")
+        raise InvalidArgumentError(f"x = gT must be positive, got {x}")
     rho = math.sqrt(x)
     return rho, cmath.acos(1 / (2 * rho))
 
@@ -107,9 +110,9 @@ def settling_samples_bound(x, band: float = 0.05) -> float:
     x = _checks.finite_real(x, "x")
     band = _checks.finite_real(band, "band")
     if x <= 0:
-        raise ValueError(f"x = gT must be positive, got {x}")
+        raise InvalidArgumentError(f"x = gT must be positive, got {x}")
     if not 0 < band < 1:
-        raise ValueError(f"band must be between 0 and 1, got {band}")
+        raise InvalidArgumentError(f"band must be between 0 and 1, got {band}")
     if x >= 1:
         return math.inf
     if x > 0.25:

@@ -14,6 +14,7 @@ from __future__ import annotations
 import sympy as sp
 
 from . import _checks
+from .errors import InvalidArgumentError, InvalidTypeError
 
 __all__ = ["to_control", "from_control"]
 
@@ -57,15 +58,15 @@ def to_control(H, z, T, subs=None, name=None):
         H = H.subs({sp.sympify(k): _checks.exact(v, f"subs[{k}]") for k, v in subs.items()})
     free = H.free_symbols - {z}
     if free:
-        raise ValueError(
+        raise InvalidArgumentError(
             f"H depends on {', '.join(sorted(map(str, free)))}: give their values in subs"
         )
     if not H.is_rational_function(z):
-        raise ValueError(f"H = {H} is not a rational function of {z}")
+        raise InvalidArgumentError(f"H = {H} is not a rational function of {z}")
     num, den = sp.fraction(sp.cancel(sp.together(H)))
     N, D = sp.Poly(num, z), sp.Poly(den, z)
     if N.degree() > D.degree():
-        raise ValueError(f"H = {H} is improper: no causal discrete-time system has it")
+        raise InvalidArgumentError(f"H = {H} is improper: no causal discrete-time system has it")
     lead = D.LC()
     num_c = [float(sp.N(c / lead, 30)) for c in N.all_coeffs()]
     den_c = [float(sp.N(c / lead, 30)) for c in D.all_coeffs()]
@@ -89,11 +90,15 @@ def from_control(sys, z):
 
     z = _checks.as_symbol(z, "z")
     if not isinstance(sys, control.TransferFunction):
-        raise TypeError(f"sys must be a control.TransferFunction, got {type(sys).__name__}")
+        raise InvalidTypeError(f"sys must be a control.TransferFunction, got {type(sys).__name__}")
     if sys.ninputs != 1 or sys.noutputs != 1:
-        raise ValueError(f"sys must be SISO, got {sys.noutputs} outputs and {sys.ninputs} inputs")
+        raise InvalidArgumentError(
+            f"sys must be SISO, got {sys.noutputs} outputs and {sys.ninputs} inputs"
+        )
     if not sys.isdtime(strict=True):
-        raise ValueError("sys must be a discrete-time system (dt > 0): a pulse transfer function")
+        raise InvalidArgumentError(
+            "sys must be a discrete-time system (dt > 0): a pulse transfer function"
+        )
     num, den = control.tfdata(sys)
 
     def poly(coefficients):
@@ -106,6 +111,6 @@ def from_control(sys, z):
 
     N, D = poly(num[0][0]), poly(den[0][0])
     if sp.expand(D) == 0:
-        raise ValueError("sys has a zero denominator")
+        raise InvalidArgumentError("sys has a zero denominator")
     lead = sp.Poly(D, z).LC()
     return sp.factor_terms(sp.expand(N / lead)) / sp.expand(D / lead)

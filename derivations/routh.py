@@ -12,6 +12,7 @@ from __future__ import annotations
 import sympy as sp
 
 from . import _checks
+from .errors import InvalidArgumentError
 
 __all__ = ["routh_array", "hurwitz_matrix", "hurwitz_minors", "hurwitz_conditions"]
 
@@ -38,7 +39,7 @@ def routh_array(poly, w, epsilon=sp.Symbol("epsilon", positive=True)):
     """
     epsilon = _checks.as_expr(epsilon, "epsilon")
     if not (epsilon.is_positive and (epsilon.is_Symbol or epsilon.is_number)):
-        raise ValueError(
+        raise InvalidArgumentError(
             f"epsilon must be a positive Symbol (the limit epsilon -> 0+ is taken by the "
             f"caller) or a positive number, got {epsilon}"
         )

@@ -34,6 +34,7 @@ from ._constants import (
 )
 from ._symbolic_stability import symbolic_stable_set
 from .bilinear import bilinear
+from .errors import InvalidArgumentError, InvalidTypeError
 from .jury import next_jury_row
 from .routh import hurwitz_matrix
 
@@ -72,13 +73,13 @@ def _as_number(value, index: int) -> sp.Expr:
         or not isinstance(value, (numbers.Number, sp.Basic))
         or isinstance(value, bool)
     ):
-        raise TypeError(
+        raise InvalidTypeError(
             f"coefficients[{index}] must be a number or a SymPy number, got "
             f"{type(value).__name__}: {value!r} (strings are never evaluated)"
         )
     number = _checks.exact(value, f"coefficients[{index}]")
     if number.free_symbols:
-        raise ValueError(
+        raise InvalidArgumentError(
             f"coefficients[{index}] = {number} holds symbols; substitute numbers "
             "(or use stable_interval for a parameter)"
         )
@@ -160,14 +161,14 @@ def is_schur_stable(coefficients) -> bool:
     (True, True)
     """
     if isinstance(coefficients, (str, bytes)) or not hasattr(coefficients, "__iter__"):
-        raise TypeError(
+        raise InvalidTypeError(
             f"coefficients must be a sequence of numbers, got {type(coefficients).__name__}"
         )
     values = [_as_number(c, i) for i, c in enumerate(coefficients)]
     while values and values[0] == 0:
         values = values[1:]
     if not values:
-        raise ValueError("the polynomial is zero: it has no roots to test")
+        raise InvalidArgumentError("the polynomial is zero: it has no roots to test")
     if all(c.is_Rational for c in values):
         return _jury_fraction([Fraction(int(c.p), int(c.q)) for c in values])
     if not any(c.has(sp.I) for c in values):
@@ -261,7 +262,7 @@ def _certified_real_roots(f: sp.Poly, consts) -> list[sp.Expr]:
     for i, centre in enumerate(real):
         below, above = signs[2 * i], signs[2 * i + 1]
         if below is None or above is None or below * above >= 0:
-            raise ValueError(
+            raise InvalidArgumentError(
                 f"cannot certify the stability boundary near {sp.N(centre, 12)} "
                 f"(a root of {consts.restore(f.as_expr())} = 0 that may be repeated); "
                 "substitute simpler numbers"
@@ -312,7 +313,7 @@ def _real_roots(expr: sp.Expr, x: sp.Symbol, consts) -> list[sp.Expr]:
             disc = sp.expand(b**2 - 4 * a * c)
             sign = consts.sign(disc)
             if sign is None:
-                raise ValueError(
+                raise InvalidArgumentError(
                     f"cannot decide the sign of the discriminant of the stability boundary "
                     f"{consts.restore(factor)} = 0; substitute numbers for its symbols"
                 )
@@ -430,23 +431,25 @@ def stable_interval(poly, z, param):
     z = _checks.as_symbol(z, "z")
     param = _checks.as_symbol(param, "param")
     if param == z:
-        raise ValueError(f"param must be a symbol other than z = {z}")
+        raise InvalidArgumentError(f"param must be a symbol other than z = {z}")
     P = _checks.exact(poly, "poly")
     _checks.as_polynomial(P, z, "poly")  # validates only: Poly rewrites exp coefficients
     P = sp.expand(P)  # (exp(-1/10) as exp(1/10)^-1 ...), which multiplies the generators
     if P.has(sp.I):
-        raise ValueError(
+        raise InvalidArgumentError(
             f"poly = {P} has complex coefficients; stable_interval needs real ones "
             "(is_schur_stable decides a complex polynomial with numbers)"
         )
     try:
         (P,), consts = abstract_constants([P], variables={z, param})
     except ValueError as exc:
-        raise ValueError(
+        raise InvalidArgumentError(
             f"poly = {P} is not a polynomial in the parameter {param} (and in {z}): {exc}"
         ) from None
     if not P.is_polynomial(param):
-        raise ValueError(f"poly = {consts.restore(P)} is not a polynomial in the parameter {param}")
+        raise InvalidArgumentError(
+            f"poly = {consts.restore(P)} is not a polynomial in the parameter {param}"
+        )
     if any(v.free_symbols for v in consts.values.values()):
         # a symbolic time constant: e^(-T/tau) in the coefficients
         return symbolic_stable_set(P, z, param, consts, _scaling)
@@ -454,7 +457,7 @@ def stable_interval(poly, z, param):
     x = sp.Dummy("x", real=True)
     if param not in P.free_symbols:
         if others:
-            raise ValueError(
+            raise InvalidArgumentError(
                 f"poly = {consts.restore(P)} does not contain {param}; it depends on {others}"
             )
         coeffs = [consts.restore(c) for c in sp.Poly(P, z).all_coeffs()]
@@ -462,13 +465,13 @@ def stable_interval(poly, z, param):
     if others:
         M = _scaling(P, z, param, others, consts.symbols)
         if M is None:
-            raise ValueError(
+            raise InvalidArgumentError(
                 f"poly = {consts.restore(P)} depends on {', '.join(map(str, others))} other than "
                 f"through {param} times a monomial; substitute numbers for them"
             )
         not_positive = [s for s in M.free_symbols if not s.is_positive]
         if not_positive:
-            raise ValueError(
+            raise InvalidArgumentError(
                 f"solving in x = {param}*{M} needs {', '.join(map(str, not_positive))} "
                 f"declared positive (sp.Symbol(..., positive=True))"
             )
@@ -478,7 +481,7 @@ def stable_interval(poly, z, param):
     else:
         M, Px = sp.Integer(1), P.subs(param, x)
     if Px.free_symbols - {z, x} - consts.symbols:
-        raise ValueError(f"poly = {consts.restore(P)}: could not eliminate {others}")
+        raise InvalidArgumentError(f"poly = {consts.restore(P)}: could not eliminate {others}")
     return _scale_set(_stable_set_in_x(Px, z, x, consts), 1 / M)
 
 

@@ -24,6 +24,7 @@ import mpmath
 import sympy as sp
 
 from . import _checks
+from .errors import InvalidArgumentError, InvalidTypeError
 
 __all__ = ["unified_step", "unified_step_differences", "unified_step_values"]
 
@@ -62,9 +63,9 @@ def unified_step_values(x, n: int, r=1, dps: int = 30) -> list[float]:
     """
     x = _checks.exact(x, "x")
     if not (x.is_number and x.is_positive):
-        raise ValueError(f"x = gT must be a positive number, got {x}")
+        raise InvalidArgumentError(f"x = gT must be a positive number, got {x}")
     if not isinstance(n, int) or isinstance(n, bool) or n < 0:
-        raise TypeError(f"n must be a non-negative integer, got {n!r}")
+        raise InvalidTypeError(f"n must be a non-negative integer, got {n!r}")
     r_value = _checks.finite_real(r, "r")
     with mpmath.workdps(dps):
         xm = mpmath.mpf(sp.N(x, dps + 5))

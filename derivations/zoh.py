@@ -26,6 +26,7 @@ from ._constants import abstract_constants
 from ._fraction import split_fraction
 from ._laurent import local_coefficients
 from ._regimes import by_pole_structure
+from .errors import InvalidArgumentError, NotExactError
 from .inverse_z import _real_imag_at, _value_at, has_complex_coefficients
 
 __all__ = ["zoh_discretize"]
@@ -53,15 +54,15 @@ def _split_delay(G: sp.Expr, s: sp.Symbol, T: sp.Expr) -> tuple[sp.Expr, int]:
         exponent = sp.expand(e.args[0])
         coeff = exponent.coeff(s)
         if sp.simplify(exponent - coeff * s) != 0 or s in coeff.free_symbols:
-            raise ValueError(f"G contains {e}, which is not a transport delay exp(-L*s)")
+            raise InvalidArgumentError(f"G contains {e}, which is not a transport delay exp(-L*s)")
         n = sp.simplify(-coeff / T)
         if n.is_negative or coeff.is_positive:
-            raise ValueError(
+            raise InvalidArgumentError(
                 f"G contains {e}, a time advance (negative delay L = {shorten(-coeff)}): "
                 "the plant is not causal and has no pulse transfer function"
             )
         if not (n.is_integer and n.is_nonnegative):
-            raise ValueError(
+            raise InvalidArgumentError(
                 f"G contains the delay {e}: L/T = {n} is not a whole number of samples. "
                 f"A fractional delay needs the modified z-transform, which "
                 f"zoh_discretize does not implement; split L = (n + m) T with an "
@@ -70,7 +71,9 @@ def _split_delay(G: sp.Expr, s: sp.Symbol, T: sp.Expr) -> tuple[sp.Expr, int]:
         rational = rational.subs(e, 1)
         samples += int(n)
     if sp.simplify(G - rational * sp.exp(-samples * T * s)) != 0:
-        raise ValueError(f"the delay in G = {G} must be a factor exp(-L*s) of the whole plant")
+        raise InvalidArgumentError(
+            f"the delay in G = {G} must be a factor exp(-L*s) of the whole plant"
+        )
     return rational, samples
 
 
@@ -115,7 +118,7 @@ def _zoh_strictly_proper(fraction, roots, z, T, consts):
     exponents = []
     for how in roots:
         if how.summed:
-            raise ValueError("summed")
+            raise _symbolic_factor_error(fraction, consts)
         exponents += [r * T for r in how.real + how.complex] + [u * T for u, _ in how.pairs]
     consts.add_exponents([consts.restore(e) for e in exponents])
     items = []  # (a_j list, value of e^{pT}, m, (E, C, S) for a pair or None)
@@ -227,7 +230,7 @@ def _check_size(fraction, consts) -> None:
         shown = next(
             consts.restore(f.as_expr()) for f, _ in fraction.factors if f.degree() == biggest
         )
-        raise ValueError(
+        raise InvalidArgumentError(
             f"the plant is beyond the exact range of zoh_discretize (order <= {MAX_ORDER}, "
             f"irreducible factors of degree <= {MAX_IRREDUCIBLE_DEGREE}; here order {order} with "
             f"the factor {shorten(shown)} of degree {biggest}): the exact result would take "
@@ -235,9 +238,9 @@ def _check_size(fraction, consts) -> None:
         )
 
 
-def _symbolic_factor_error(fraction, consts) -> ValueError:
+def _symbolic_factor_error(fraction, consts) -> NotExactError:
     big = [consts.restore(f.as_expr()) for f, _ in fraction.factors if f.degree() >= 3]
-    return ValueError(
+    return NotExactError(
         f"the plant's denominator has the factor {big[0] if big else '?'} of degree >= 3 "
         "with symbolic or irrational coefficients: its poles have no closed form, so "
         "neither has e^(pT); substitute rational numbers for its coefficients"
@@ -335,12 +338,12 @@ def zoh_discretize(G, s, z, T, delay=0):
     delay = _checks.check_delay(delay)
     G = _checks.exact(G, "G")
     if z in G.free_symbols:
-        raise ValueError(f"G = {G} contains {z}; it must be a function of {s} only")
+        raise InvalidArgumentError(f"G = {G} contains {z}; it must be a function of {s} only")
     _checks.check_contains(G, s, "G")
     G, transport = _split_delay(G, s, T)
     num, den = _checks.as_rational_function(G, s, "G")
     if num.degree() > den.degree():
-        raise ValueError(
+        raise InvalidArgumentError(
             f"G = {G} is improper (numerator degree {num.degree()} > denominator degree "
             f"{den.degree()}): a ZOH plant must be proper"
         )
@@ -360,12 +363,7 @@ def zoh_discretize(G, s, z, T, delay=0):
     _check_size(fraction, consts)
 
     def compute(frac, roots):
-        try:
-            n, factors = _zoh_strictly_proper(frac, roots, z, T, consts)
-        except ValueError as exc:
-            if str(exc) != "summed":
-                raise
-            raise _symbolic_factor_error(frac, consts) from None
+        n, factors = _zoh_strictly_proper(frac, roots, z, T, consts)
         return _assemble(n, factors, feedthrough, total_delay, z)
 
     try:
@@ -376,9 +374,7 @@ def zoh_discretize(G, s, z, T, delay=0):
             form="radicals",  # e^{pT} needs every pole explicitly (CRootOf at worst)
             complex_coefficients=has_complex_coefficients(fraction),
         )
-    except ValueError as exc:
-        if "form='roots'" in str(exc):
-            raise _symbolic_factor_error(fraction, consts) from None
-        raise
+    except NotExactError:  # a factor of degree >= 3 without explicit roots
+        raise _symbolic_factor_error(fraction, consts) from None
     result = consts.restore(result)
     return result.xreplace(restore.mapping)

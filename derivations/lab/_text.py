@@ -16,6 +16,8 @@ from __future__ import annotations
 
 import codecs
 
+from ..errors import DecodeError
+
 __all__ = ["decode", "DecodeError"]
 
 _BOMS = (
@@ -23,10 +25,6 @@ _BOMS = (
     (codecs.BOM_UTF16_LE, "utf-16", "utf-16-le"),
     (codecs.BOM_UTF16_BE, "utf-16", "utf-16-be"),
 )
-
-
-class DecodeError(ValueError):
-    """The bytes fit none of the encodings tried (the message says which)."""
 
 
 def _where(data: bytes, position: int) -> str:

@@ -42,6 +42,7 @@ from fractions import Fraction
 import numpy as np
 import sympy as sp
 
+from ..errors import InvalidArgumentError
 from ..ideal_loop import metrics_against_gain
 from ..metrics import step_metrics
 from .report_equations import EQUATIONS, symbols
@@ -97,7 +98,7 @@ def occurrences(fragment: str, text: str | None = None) -> int:
     """
     needle = normalise(fragment)
     if not needle:
-        raise ValueError("empty quotation")
+        raise InvalidArgumentError("empty quotation")
     return normalise(report_text() if text is None else text).count(needle)
 
 
@@ -300,7 +301,7 @@ def impulse_response_rows(x, n: int, r=1) -> list[tuple[int, float, float]]:
     [0.0, 0.0, 0.1, 0.1, 0.09]
     """
     if n < 1:
-        raise ValueError(f"n must be >= 1, got {n}")
+        raise InvalidArgumentError(f"n must be >= 1, got {n}")
     xf = Fraction(x).limit_denominator(10**9)
     h = [Fraction(0), Fraction(0)]
     while len(h) < n:

@@ -40,6 +40,12 @@ from dataclasses import dataclass, field, replace
 
 import numpy as np
 
+from ..errors import (
+    IdentificationError,
+    InvalidArgumentError,
+    InvalidTypeError,
+    QualityWarning,
+)
 from ..metrics import step_metrics
 from .quality import check_failures, check_identification, check_units
 from .runs import Run
@@ -74,14 +80,6 @@ FIT_MIN_ROWS = 1000
 FIT_STEPS = 1_000_000
 #: Most candidate encoder steps tried by :func:`angle_quantum`.
 MAX_QUANTUM_CANDIDATES = 100_000
-
-
-class IdentificationError(ValueError):
-    """The runs cannot vouch for a number (e.g. an estimate at the edge of its search range)."""
-
-
-class QualityWarning(UserWarning):
-    """An identified number failed a quality check; the message names the likely cause."""
 
 
 @dataclass(frozen=True)
@@ -127,7 +125,7 @@ def _every_sample(runs):
 
 def _need(runs, what):
     if not runs:
-        raise ValueError(
+        raise InvalidArgumentError(
             f"cannot identify {what}: no run logs every controller sample "
             "(log_interval == period); give such a run or a prior model"
         )
@@ -138,7 +136,7 @@ def _regression(x: np.ndarray, y: np.ndarray) -> tuple[float, float, float]:
     """Slope through the origin, its standard error, and the residual RMS."""
     sxx = float(x @ x)
     if sxx == 0 or len(x) == 0:
-        raise ValueError(
+        raise InvalidArgumentError(
             "no informative samples for the regression (every regressor is zero, or no "
             "sample is left)"
         )
@@ -165,7 +163,7 @@ def _demand_pairs(runs, delay, keep):
 def _below_80_percent(runs):
     top = max(float(np.max(np.abs(r.voltage))) for r in runs)
     if top == 0:
-        raise ValueError("the logged voltage is 0 throughout: the controller never acted")
+        raise InvalidArgumentError("the logged voltage is 0 throughout: the controller never acted")
     return lambda run, u: np.abs(u) < 0.8 * top
 
 
@@ -233,7 +231,7 @@ def voltage_resolution(runs) -> float:
     values = np.unique(np.round(np.concatenate([r.voltage for r in runs]), 9))
     steps = np.diff(values)
     if not np.any(steps > 0):
-        raise ValueError(
+        raise InvalidArgumentError(
             f"cannot identify the voltage resolution: the logged voltage of "
             f"{', '.join(r.name for r in runs)} is {values[0]:g} V throughout (all-zero data? "
             "the controller never acted)"
@@ -258,7 +256,7 @@ def angle_quantum(runs, decimals: int = 2) -> Estimate:
     angles = np.unique(np.abs(np.concatenate([r.angle for r in runs])))
     angles = angles[angles > h]
     if len(angles) < 3:
-        raise ValueError(
+        raise InvalidArgumentError(
             "cannot identify the angle quantum: fewer than three distinct nonzero angles"
         )
     smallest_step = float(np.diff(np.concatenate([[0.0], angles])).min())
@@ -266,7 +264,7 @@ def angle_quantum(runs, decimals: int = 2) -> Estimate:
     lo_q, hi_q = max(smallest_step - 2 * h, h), smallest_step + 2 * h
     candidates = range(max(int(top / hi_q), 1), int(top / lo_q) + 2)
     if len(candidates) > MAX_QUANTUM_CANDIDATES:
-        raise ValueError(
+        raise InvalidArgumentError(
             f"cannot identify the angle quantum: the angles span {top:g} deg in steps as "
             f"small as {smallest_step:g} deg ({len(candidates)} candidate steps)"
         )
@@ -276,7 +274,9 @@ def angle_quantum(runs, decimals: int = 2) -> Estimate:
         if interval is not None:
             feasible.append(interval)
     if not feasible:
-        raise ValueError("cannot identify the angle quantum: the angles fit no common step")
+        raise InvalidArgumentError(
+            "cannot identify the angle quantum: the angles fit no common step"
+        )
     # sub-multiples of q fit too; the encoder step is the largest that fits
     q_lo, q_hi = max(feasible)
     q, half = (q_lo + q_hi) / 2, (q_hi - q_lo) / 2
@@ -382,7 +382,7 @@ def motor_rate_output_error(
         explains the angles, and the value would be the range, not the motor.
     """
     if not runs:
-        raise ValueError("cannot fit K_m: no settled run to fit")
+        raise InvalidArgumentError("cannot fit K_m: no settled run to fit")
     from scipy.optimize import minimize_scalar  # noqa: PLC0415  (scipy only when fitting)
 
     windows = [fit_window(r) for r in runs]
@@ -451,28 +451,30 @@ def _with_run_scatter(pooled: Estimate, per_run: list) -> Estimate:
 
 def _check_runs(runs) -> list:
     if isinstance(runs, (str, bytes)) or not hasattr(runs, "__iter__"):
-        raise TypeError(f"identify() needs a list of runs, got {type(runs).__name__}: {runs!r}")
+        raise InvalidTypeError(
+            f"identify() needs a list of runs, got {type(runs).__name__}: {runs!r}"
+        )
     runs = list(runs)
     if not runs:
-        raise ValueError("identify() needs at least one run")
+        raise InvalidArgumentError("identify() needs at least one run")
     names: dict = {}
     for i, run in enumerate(runs):
         if not isinstance(run, Run):
-            raise TypeError(
+            raise InvalidTypeError(
                 f"identify() needs Run objects (from load_run or bundled_runs), got "
                 f"{type(run).__name__} {run!r} at position {i}"
             )
         if len(run.time) < 2:
-            raise ValueError(f"run {run.name!r} has fewer than two samples")
+            raise InvalidArgumentError(f"run {run.name!r} has fewer than two samples")
         for j, other in enumerate(runs[:i]):
             if other is run or (
                 run.path is not None and other.path is not None and _same_file(run.path, other.path)
             ):
-                raise ValueError(
+                raise InvalidArgumentError(
                     f"run {run.name!r} is given twice (positions {j} and {i}); each run counts once"
                 )
         if run.name in names:
-            raise ValueError(
+            raise InvalidArgumentError(
                 f"two runs are named {run.name!r} (positions {names[run.name]} and {i}); "
                 "give them distinct names (dataclasses.replace(run, name=...))"
             )
@@ -521,7 +523,7 @@ def identify(runs, prior: Identification | None = None, *, progress=None) -> Ide
     """
     runs = _check_runs(runs)
     if prior is not None and not isinstance(prior, Identification):
-        raise TypeError(f"prior must be an Identification, got {type(prior).__name__}")
+        raise InvalidTypeError(f"prior must be an Identification, got {type(prior).__name__}")
     say = progress or (lambda text: None)
     unit_doubts = [w for run in runs for w in check_units(run)]
     windows = [fit_window(r) for r in runs]

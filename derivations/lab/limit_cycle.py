@@ -35,6 +35,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..errors import InvalidArgumentError
+
 __all__ = ["saturation_describing_function", "LimitCycle", "predicted_limit_cycle"]
 
 
@@ -42,7 +44,7 @@ def saturation_describing_function(amplitude, limit):
     """N(A) of a unit-slope saturation at ``±limit`` (1 for A <= limit)."""
     amplitude = np.asarray(amplitude, dtype=float)
     if np.any(amplitude <= 0) or limit <= 0:
-        raise ValueError("amplitude and limit must be positive")
+        raise InvalidArgumentError("amplitude and limit must be positive")
     ratio = np.minimum(limit / amplitude, 1.0)
     return (2 / np.pi) * (np.arcsin(ratio) + ratio * np.sqrt(1 - ratio**2))
 

@@ -53,6 +53,7 @@ from functools import lru_cache
 from importlib import resources
 from pathlib import Path
 
+from ..errors import InvalidArgumentError
 from ..presentation.figure_text import translated_texts
 from ..presentation.i18n import (
     Catalog,
@@ -181,7 +182,7 @@ class Messages:
 
     def __init__(self, language: str = "en"):
         if language not in LANGUAGES:
-            raise ValueError(f"language: expected one of {LANGUAGES}, got {language!r}")
+            raise InvalidArgumentError(f"language: expected one of {LANGUAGES}, got {language!r}")
         self.language = language
         self.paths: list[str] = []  # file and folder names messages may contain
         self.names: list[str] = []  # run names

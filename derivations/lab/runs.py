@@ -57,6 +57,7 @@ from pathlib import Path
 
 import numpy as np
 
+from ..errors import InvalidTypeError, RunFormatError
 from ._header import canonical_unit, parse_header_cell
 from ._text import DecodeError, decode
 
@@ -111,10 +112,6 @@ LIMITS = {
     "reference": (0.0, 1e6),
     "log_interval": (1e-5, 1e5),
 }
-
-
-class RunFormatError(ValueError):
-    """A run file or its metadata is malformed; the message names file and line."""
 
 
 @dataclass(frozen=True, eq=False)
@@ -225,9 +222,9 @@ def load_run(path, metadata: dict | None = None, *, names: dict | None = None) -
     if isinstance(path, bytes):
         path = os.fsdecode(path)
     if not isinstance(path, (str, os.PathLike)):
-        raise TypeError(f"load_run: path must be a file path (str or Path), got {path!r}")
+        raise InvalidTypeError(f"load_run: path must be a file path (str or Path), got {path!r}")
     if metadata is not None and not isinstance(metadata, dict):
-        raise TypeError(
+        raise InvalidTypeError(
             f"load_run: metadata must be a dict such as {{'gain': 1.0, 'period': 0.1, "
             f"'reference': 60}}, got {type(metadata).__name__}: {metadata!r}"
         )

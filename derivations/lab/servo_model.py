@@ -40,6 +40,7 @@ import numpy as np
 
 from .._checks import check_delay
 from ..delay import gain_bound_closed_form
+from ..errors import InvalidArgumentError, InvalidTypeError
 
 __all__ = ["ServoModel", "SimulatedRun", "simulate", "simulate_run", "MAX_SIMULATION_STEPS"]
 
@@ -64,14 +65,16 @@ class ServoModel:
         for name in ("volts_per_degree", "motor_rate"):
             value = getattr(self, name)
             if not (math.isfinite(value) and value > 0):
-                raise ValueError(f"{name} must be a positive finite number, got {value!r}")
+                raise InvalidArgumentError(
+                    f"{name} must be a positive finite number, got {value!r}"
+                )
         for name in ("voltage_step", "angle_step"):
             value = getattr(self, name)
             if not (math.isfinite(value) and value >= 0):
-                raise ValueError(f"{name} must be a finite number >= 0, got {value!r}")
+                raise InvalidArgumentError(f"{name} must be a finite number >= 0, got {value!r}")
         lo, hi = self.voltage_limits
         if not lo < 0 < hi:
-            raise ValueError(
+            raise InvalidArgumentError(
                 f"voltage_limits must satisfy u_min < 0 < u_max, got {self.voltage_limits!r}"
             )
 
@@ -86,7 +89,7 @@ class ServoModel:
         divided here by ``K_c K_m``.
         """
         if not (math.isfinite(period) and period > 0):
-            raise ValueError(f"the period T must be a positive number, got {period!r}")
+            raise InvalidArgumentError(f"the period T must be a positive number, got {period!r}")
         bound = float(gain_bound_closed_form(self.delay, 1)) / period
         return bound / (self.volts_per_degree * self.motor_rate)
 
@@ -114,14 +117,16 @@ MAX_SIMULATION_STEPS = 10_000_000
 def _real(value, name: str, *, positive: bool = False) -> float:
     """``value`` as a finite float, else ``TypeError``/``ValueError`` naming ``name``."""
     if isinstance(value, bool) or not isinstance(value, numbers.Real):
-        raise TypeError(f"{name} must be a real number, got {type(value).__name__}: {value!r}")
+        raise InvalidTypeError(
+            f"{name} must be a real number, got {type(value).__name__}: {value!r}"
+        )
     try:
         number = float(value)
     except OverflowError:
         number = math.inf
     if not math.isfinite(number) or (positive and number <= 0):
         kind = "a positive finite number" if positive else "a finite number"
-        raise ValueError(f"{name} must be {kind}, got {value!r}")
+        raise InvalidArgumentError(f"{name} must be {kind}, got {value!r}")
     return number
 
 
@@ -211,7 +216,7 @@ def simulate(
     [0.0, 0.0, 0.5, 1.0, 1.25]
     """
     if not isinstance(model, ServoModel):
-        raise TypeError(f"model must be a ServoModel, got {type(model).__name__}")
+        raise InvalidTypeError(f"model must be a ServoModel, got {type(model).__name__}")
     gain = _real(gain, "gain")
     period = _real(period, "period", positive=True)
     reference = _real(reference, "reference")
@@ -219,19 +224,19 @@ def simulate(
     initial_angle = _real(initial_angle, "initial_angle")
     angle_noise = _real(angle_noise, "angle_noise")
     if angle_noise < 0:
-        raise ValueError(f"angle_noise must be a finite number >= 0, got {angle_noise!r}")
+        raise InvalidArgumentError(f"angle_noise must be a finite number >= 0, got {angle_noise!r}")
     log_interval = (
         period if log_interval is None else _real(log_interval, "log_interval", positive=True)
     )
     ratio = log_interval / period
     every = round(ratio)
     if every < 1 or abs(ratio - every) > 1e-6:
-        raise ValueError(
+        raise InvalidArgumentError(
             f"log_interval {log_interval:g} s is not a whole multiple of the period {period:g} s"
         )
     steps = duration / period
     if steps + 1 > MAX_SIMULATION_STEPS:
-        raise ValueError(
+        raise InvalidArgumentError(
             f"duration {duration:g} s at period {period:g} s is {steps + 1:.3g} samples; "
             f"simulate() takes at most {MAX_SIMULATION_STEPS:.0e} "
             f"(about {MAX_SIMULATION_STEPS * 24 / 1e6:.0f} MB): shorten the duration"
@@ -257,7 +262,7 @@ def simulate_run(model: ServoModel, run) -> SimulatedRun:
     duration = float(run.time[-1] - run.time[0])
     steps = duration / run.period + 1
     if steps > MAX_SIMULATION_STEPS:
-        raise ValueError(
+        raise InvalidArgumentError(
             f"run {run.name}: {duration:g} s at T = {run.period:g} s is {steps:.3g} controller "
             f"samples; the simulation takes at most {MAX_SIMULATION_STEPS:.0e}: analyse a "
             "shorter part of the run"

@@ -11,6 +11,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..errors import InvalidArgumentError
+
 __all__ = ["Window", "swing_by_window", "describe_swing"]
 
 
@@ -41,11 +43,11 @@ def swing_by_window(time, angle, window: float) -> list[Window]:
     t = np.asarray(time, dtype=float)
     y = np.asarray(angle, dtype=float)
     if t.ndim != 1 or t.shape != y.shape or t.size == 0:
-        raise ValueError(
+        raise InvalidArgumentError(
             f"time and angle must be 1-D arrays of one length, got {t.shape} and {y.shape}"
         )
     if not (np.isfinite(window) and window > 0):
-        raise ValueError(f"window must be a positive number of seconds, got {window}")
+        raise InvalidArgumentError(f"window must be a positive number of seconds, got {window}")
     out = []
     start = float(t[0])
     while start <= t[-1]:

@@ -29,6 +29,7 @@ Examples
 
 from __future__ import annotations
 
+from ..errors import InvalidArgumentError
 from ..metrics import format_time, step_metrics
 from .runs import reported_table8
 from .servo_model import simulate_run
@@ -109,7 +110,9 @@ def recompute_table8(runs, model=None, band: float = BAND) -> list[dict]:
     for run in runs:
         rep = reported.get(run.table)
         if rep is None:
-            raise ValueError(f"run {run.name} has no row in Table 8 (table {run.table!r})")
+            raise InvalidArgumentError(
+                f"run {run.name} has no row in Table 8 (table {run.table!r})"
+            )
         quantum = model.angle_step if model is not None and model.angle_step else 0.06
         meas = qualitative(run.time, run.angle, run.reference, band, quantum)
         sim = None

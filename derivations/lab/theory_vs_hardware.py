@@ -17,6 +17,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..errors import InvalidArgumentError, InvalidTypeError
 from ..ideal_loop import ideal_step
 from ..metrics import StepMetrics, step_metrics
 
@@ -60,15 +61,15 @@ def compare_with_theory(runs, model, band: float = 0.05) -> list[Prediction]:
     from .servo_model import ServoModel  # noqa: PLC0415
 
     if not isinstance(model, ServoModel):
-        raise TypeError(
+        raise InvalidTypeError(
             f"model must be a ServoModel (identify(runs).model), got {type(model).__name__}"
         )
     if isinstance(runs, (str, bytes)) or not hasattr(runs, "__iter__"):
-        raise TypeError(f"runs must be a list of Run objects, got {type(runs).__name__}")
+        raise InvalidTypeError(f"runs must be a list of Run objects, got {type(runs).__name__}")
     runs = list(runs)
     bad = [i for i, r in enumerate(runs) if not isinstance(r, Run)]
     if bad:
-        raise TypeError(
+        raise InvalidTypeError(
             f"runs[{bad[0]}] must be a Run (load_run or bundled_runs), got {type(runs[bad[0]]).__name__}"
         )
     out = []
@@ -104,13 +105,15 @@ def spread_of_per_run_estimates(estimates: dict, name: str) -> dict:
     (5, True)
     """
     if not isinstance(estimates, dict):
-        raise TypeError(
+        raise InvalidTypeError(
             f"estimates must be the dict Identification.estimates, got {type(estimates).__name__}"
         )
     prefix = f"{name}["
     per_run = {k[len(prefix) : -1]: e for k, e in estimates.items() if k.startswith(prefix)}
     if len(per_run) < 2:
-        raise ValueError(f"need at least two per-run estimates of {name}, got {len(per_run)}")
+        raise InvalidArgumentError(
+            f"need at least two per-run estimates of {name}, got {len(per_run)}"
+        )
     values = {k: e.value for k, e in per_run.items()}
     stderrs = {k: e.stderr for k, e in per_run.items()}
     spread = float(np.std(list(values.values()), ddof=1))

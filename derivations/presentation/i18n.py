@@ -36,7 +36,7 @@ Examples
 >>> cat.generated("rise time [s]")
 Traceback (most recent call last):
 ...
-derivations.presentation.i18n.MissingTranslation: no translation for 'rise time [s]'
+derivations.errors.MissingTranslation: no translation for 'rise time [s]'
 """
 
 from __future__ import annotations
@@ -44,6 +44,8 @@ from __future__ import annotations
 import re
 from collections.abc import Iterable, Mapping
 from pathlib import Path
+
+from ..errors import InvalidArgumentError, MissingTranslation
 
 __all__ = [
     "MissingTranslation",
@@ -78,18 +80,6 @@ _URL = re.compile(r"https?://\S+")
 JAPANESE = re.compile(r"[\u3040-\u30ff\u3400-\u9fff\uff00-\uffef]")
 
 
-class MissingTranslation(KeyError):
-    """No usable translation of a text: the message names the text."""
-
-    def __init__(self, text: str, reason: str = "no translation"):
-        super().__init__(text)
-        self.text, self.reason = text, reason
-
-    def __str__(self) -> str:
-        shown = self.text if len(self.text) <= 120 else self.text[:117] + "..."
-        return f"{self.reason} for {shown!r}"
-
-
 def template_of(text: str, kind: str = "text") -> tuple[str, list[str]]:
     """``text`` with its numbers and math (``kind="message"``: also quoted values and paths)
     replaced by ``{1}``, ``{2}``, ...; returns the template and the values in order.
@@ -97,7 +87,7 @@ def template_of(text: str, kind: str = "text") -> tuple[str, list[str]]:
     Literal braces are doubled, as in :meth:`str.format`.
     """
     if kind not in _TOKENS:
-        raise ValueError(f"kind: expected 'text' or 'message', got {kind!r}")
+        raise InvalidArgumentError(f"kind: expected 'text' or 'message', got {kind!r}")
     values: list[str] = []
     out, last = [], 0
     for m in _TOKENS[kind].finditer(text):

@@ -19,6 +19,7 @@ from __future__ import annotations
 import sympy as sp
 
 from .._checks import as_expr, as_symbol
+from ..errors import InvalidArgumentError
 
 __all__ = ["polynomial_latex", "rational_latex"]
 
@@ -48,7 +49,7 @@ def polynomial_latex(expr, var) -> str:
     var = as_symbol(var, "var")
     expr = sp.expand(as_expr(expr, "expr"))
     if not expr.is_polynomial(var):
-        raise ValueError(f"expr = {expr} is not a polynomial in {var}")
+        raise InvalidArgumentError(f"expr = {expr} is not a polynomial in {var}")
     poly = sp.Poly(expr, var)
     parts = []
     for (power,), c in poly.terms():
@@ -93,7 +94,7 @@ def rational_latex(expr, var) -> str:
     var = as_symbol(var, "var")
     expr = as_expr(expr, "expr")
     if not expr.is_rational_function(var):
-        raise ValueError(f"expr = {expr} is not a rational function of {var}")
+        raise InvalidArgumentError(f"expr = {expr} is not a rational function of {var}")
     num, den = sp.fraction(expr)
     top = _factor_latex(num, var)
     if den == 1:
