@@ -13,10 +13,10 @@ The package has three layers, each a folder:
   sequences in real form, or as sums over roots), :func:`evaluate_sequence`
   (their numbers at any precision); :func:`to_control`, :func:`from_control`
   (python-control in both directions); :func:`step_metrics` (rise and settling time,
-  overshoot of sampled data); :mod:`derivations.delay` (the report's loop
-  with d samples of delay), :mod:`derivations.ideal_loop` (numerics of
-  that ideal loop against gT), :mod:`derivations.unified_step` (one step
-  formula for that loop in every regime) and :mod:`derivations.pole_behaviour`
+  overshoot of sampled data); :mod:`derivations.servo_loop.delay` (the report's loop
+  with d samples of delay), :mod:`derivations.servo_loop.ideal_loop` (numerics of
+  that ideal loop against gT), :mod:`derivations.servo_loop.unified_step` (one step
+  formula for that loop in every regime) and :mod:`derivations.servo_loop.pole_behaviour`
   (poles to settling, damping ratio and natural frequency).  Modules whose names start with ``_`` are
   internals.
 * **the lab** (:mod:`derivations.lab`): the measured runs and their file

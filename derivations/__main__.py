@@ -21,7 +21,7 @@ from . import (
     step_response,
     zoh_discretize,
 )
-from .delay import gain_bound_closed_form, stable_gain_interval
+from .servo_loop.delay import gain_bound_closed_form, stable_gain_interval
 
 
 def main() -> int:

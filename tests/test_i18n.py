@@ -4,7 +4,7 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from derivations.presentation.i18n import (
+from derivations.i18n.catalog import (
     Catalog,
     MissingTranslation,
     fill,

@@ -11,7 +11,7 @@ import sympy as sp
 from hypothesis import given
 from hypothesis import strategies as st
 
-from derivations.ideal_loop import ideal_step, loop_poles, spectral_radius
+from derivations.servo_loop.ideal_loop import ideal_step, loop_poles, spectral_radius
 
 zs = sp.Symbol("z")
 

@@ -93,7 +93,7 @@ def test_wheel_contents(wheel):
         "derivations/presentation/figures.py",
         "derivations/_poles.py",
         "derivations/lab/locale/ja.po",
-        "derivations/presentation/i18n.py",
+        "derivations/i18n/catalog.py",
     ):
         assert required in names
     assert any(n.endswith(".dist-info/licenses/LICENSE") for n in names)

@@ -16,7 +16,7 @@ from derivations import (
     routh_array,
     stable_interval,
 )
-from derivations.delay import gain_bound_closed_form, stable_gain_interval
+from derivations.servo_loop.delay import gain_bound_closed_form, stable_gain_interval
 
 x = sp.Symbol("x", real=True)
 

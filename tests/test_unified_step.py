@@ -14,14 +14,18 @@ import sympy as sp
 from hypothesis import given
 from hypothesis import strategies as st
 
-from derivations.ideal_loop import ideal_step, metrics_against_gain
-from derivations.pole_behaviour import (
+from derivations.servo_loop.ideal_loop import ideal_step, metrics_against_gain
+from derivations.servo_loop.pole_behaviour import (
     continuous_equivalent,
     damping_and_natural_frequency,
     report_loop_polar,
     settling_samples_bound,
 )
-from derivations.unified_step import unified_step, unified_step_differences, unified_step_values
+from derivations.servo_loop.unified_step import (
+    unified_step,
+    unified_step_differences,
+    unified_step_values,
+)
 
 g, T = sp.symbols("g T", positive=True)
 k = sp.Symbol("k", integer=True, nonnegative=True)

@@ -68,8 +68,8 @@ from translate_notebook import (  # noqa: E402
 )
 
 from derivations._atomic import write_bytes_atomically  # noqa: E402
-from derivations.presentation.figure_text import CATALOGS_VARIABLE  # noqa: E402
-from derivations.presentation.i18n import load_catalog  # noqa: E402
+from derivations.i18n.catalog import load_catalog  # noqa: E402
+from derivations.i18n.figure_text import CATALOGS_VARIABLE  # noqa: E402
 
 HANDOUTS = ROOT / "handouts"
 COMBINED = "servo-z_handouts.pdf"

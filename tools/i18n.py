@@ -42,13 +42,13 @@ import nbformat  # noqa: E402
 import polib  # noqa: E402
 from translate_notebook import translate_cell  # noqa: E402
 
-from derivations.presentation.glossary import GLOSSARY  # noqa: E402
-from derivations.presentation.i18n import (  # noqa: E402
+from derivations.i18n.catalog import (  # noqa: E402
     JAPANESE,
     VERBATIM,
     Recorder,
     placeholders,
 )
+from derivations.presentation.glossary import GLOSSARY  # noqa: E402
 
 NOTEBOOKS = ROOT / "notebooks"
 LOCALE = NOTEBOOKS / "locale"

@@ -54,7 +54,7 @@ PRELOAD = (
     "derivations.lab",
     "derivations.presentation.notebook",
     "derivations.presentation.figures",
-    "derivations.presentation.figure_text",
+    "derivations.i18n.figure_text",
 )
 CONNECT_TIMEOUT = 120.0  # s the client waits for the zygote to listen
 

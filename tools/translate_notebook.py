@@ -1,7 +1,7 @@
 """A notebook in another language, from its executed English original and a catalog.
 
 Code cells and their code stay as they are; every text a reader sees is
-looked up in the catalog (``derivations.presentation.i18n``):
+looked up in the catalog (``derivations.i18n.catalog``):
 
 * Markdown cells, paragraph by paragraph;
 * generated Markdown outputs (sentences whole, tables cell by cell) and
@@ -9,7 +9,7 @@ looked up in the catalog (``derivations.presentation.i18n``):
   the English output;
 * figures: the Japanese PNG that the kernel drew beside the English one
   (``servo_z.ja`` in the output's metadata, see
-  ``derivations.presentation.figure_text``); a figure with English words but
+  ``derivations.i18n.figure_text``); a figure with English words but
   no Japanese drawing is refused.
 
 Math (``text/latex``) is not translated.  Any text without a usable
@@ -21,7 +21,7 @@ from __future__ import annotations
 
 import copy
 
-from derivations.presentation.i18n import Catalog, MissingTranslation
+from derivations.i18n.catalog import Catalog, MissingTranslation
 
 __all__ = ["TranslationError", "translate_cell", "translate_notebook", "strip_translation_metadata"]
 
@@ -71,7 +71,7 @@ def translate_cell(cell, catalog: Catalog, drawings: bool = True) -> None:
 
     ``drawings=False`` looks the figures' texts up but keeps their PNG (the
     stored notebooks hold no Japanese drawing): what ``tools/i18n.py`` uses,
-    with a :class:`~derivations.presentation.i18n.Recorder`, to learn which
+    with a :class:`~derivations.i18n.catalog.Recorder`, to learn which
     entries a notebook needs -- so extraction and translation cannot disagree.
     """
     if cell.cell_type == "markdown":

@@ -43,8 +43,8 @@ import numpy as np
 import sympy as sp
 
 from ..errors import InvalidArgumentError
-from ..ideal_loop import metrics_against_gain
 from ..metrics import step_metrics
+from ..servo_loop.ideal_loop import metrics_against_gain
 from .report_equations import EQUATIONS, symbols
 from .runs import report_text, reported_table8
 from .table8 import BAND, rise_time_from_input

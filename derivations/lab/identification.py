@@ -47,7 +47,7 @@ from ..errors import (
     QualityWarning,
 )
 from ..metrics import step_metrics
-from .quality import check_failures, check_identification, check_units
+from .quality import check_failures, check_identification, check_units, settled_runs
 from .runs import Run
 from .servo_model import ServoModel, simulate_run
 
@@ -315,16 +315,6 @@ def motor_rate_one_step(runs) -> tuple[Estimate, dict]:
     return Estimate(
         slope, se, "one-step least squares θ(k+1)-θ(k) = K_m T u(k)", sum(len(x) for x in xs)
     ), per_run
-
-
-def settled_runs(runs, band: float = 0.05):
-    """The runs whose measured angle settles within ``band`` of the reference."""
-    out = []
-    for run in runs:
-        m = step_metrics(run.time, run.angle, run.reference, band)
-        if m.settled:
-            out.append(run)
-    return out
 
 
 def rms_error(model: ServoModel, run) -> float:

@@ -2,7 +2,7 @@
 
 The analyser's English is the source text; its Japanese is looked up in
 the gettext catalog ``derivations/lab/locale/ja.po`` (read once, with
-:func:`derivations.presentation.i18n.load_catalog`).  Three kinds of lookup:
+:func:`derivations.i18n.catalog.load_catalog`).  Three kinds of lookup:
 
 * :meth:`Messages.text` -- a fixed string (a table heading, a verdict such
   as ``did not settle``), verbatim;
@@ -12,7 +12,7 @@ the gettext catalog ``derivations/lab/locale/ja.po`` (read once, with
   of an exception from the lab modules (:mod:`derivations.lab.runs`,
   :mod:`~derivations.lab.identification`, :mod:`~derivations.lab.quality`,
   ...), translated where it is printed.  Its numbers, quoted values, paths
-  and math become placeholders (:func:`~derivations.presentation.i18n.template_of`
+  and math become placeholders (:func:`~derivations.i18n.catalog.template_of`
   with ``kind="message"``); before that, the values that template_of cannot
   tell from words -- file and folder names, run names, column names, option
   flags, lists -- are protected by the patterns in :data:`VALUES`, and the
@@ -23,7 +23,7 @@ the gettext catalog ``derivations/lab/locale/ja.po`` (read once, with
 
 A text without a translation prints in English: the analyser never fails
 for a missing entry.  With :data:`STRICT` set (the tests do) a missing entry
-raises :class:`~derivations.presentation.i18n.MissingTranslation` instead.
+raises :class:`~derivations.i18n.catalog.MissingTranslation` instead.
 
 The language (:func:`language_from_environment`) is Japanese when the first
 of ``LC_ALL``, ``LC_MESSAGES`` and ``LANG`` that is set starts with ``ja``.
@@ -54,8 +54,7 @@ from importlib import resources
 from pathlib import Path
 
 from ..errors import InvalidArgumentError
-from ..presentation.figure_text import translated_texts
-from ..presentation.i18n import (
+from ..i18n.catalog import (
     Catalog,
     MissingTranslation,
     fill,
@@ -63,6 +62,7 @@ from ..presentation.i18n import (
     needs_translation,
     template_of,
 )
+from ..i18n.figure_text import translated_texts
 from .runs import MEANING
 
 __all__ = [
@@ -212,7 +212,7 @@ class Messages:
 
     @contextmanager
     def figure(self, fig):
-        """Within the block the figure's words are in this language (see :mod:`~derivations.presentation.figure_text`)."""
+        """Within the block the figure's words are in this language (see :mod:`~derivations.i18n.figure_text`)."""
         if not self.japanese:
             yield []
             return

@@ -31,6 +31,8 @@ import math
 
 import numpy as np
 
+from ..metrics import step_metrics
+
 __all__ = ["check_units", "check_failures", "check_identification", "RMS_BOUND", "PRIOR_FACTOR"]
 
 #: Largest RMS angle error [deg] of a settled run's fit (a third of the 5 % band of 60 deg).
@@ -46,6 +48,16 @@ _UNIT_HINT = {
     "voltage": 'set "units": {{"voltage": "{0}"}} in the sidecar, pass --units voltage={0}, or '
     "write the header as voltage[{0}]",
 }
+
+
+def settled_runs(runs, band: float = 0.05):
+    """The runs whose measured angle settles within ``band`` of the reference."""
+    out = []
+    for run in runs:
+        m = step_metrics(run.time, run.angle, run.reference, band)
+        if m.settled:
+            out.append(run)
+    return out
 
 
 def _span(values: np.ndarray) -> float:
@@ -146,8 +158,6 @@ def check_identification(ident, runs, prior=None) -> list[str]:
                 f"{best:.3g} V)"
             )
     # the fit of each settled run
-    from .identification import settled_runs  # noqa: PLC0415  (identification imports this module)
-
     for run in settled_runs(runs):
         rms = ident.rms.get(run.name, 0.0)
         if rms > RMS_BOUND:

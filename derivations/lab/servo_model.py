@@ -39,8 +39,8 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 
 from .._checks import check_delay
-from ..delay import gain_bound_closed_form
 from ..errors import InvalidArgumentError, InvalidTypeError
+from ..servo_loop.delay import gain_bound_closed_form
 
 __all__ = ["ServoModel", "SimulatedRun", "simulate", "simulate_run", "MAX_SIMULATION_STEPS"]
 

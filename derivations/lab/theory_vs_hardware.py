@@ -18,8 +18,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..errors import InvalidArgumentError, InvalidTypeError
-from ..ideal_loop import ideal_step
 from ..metrics import StepMetrics, step_metrics
+from ..servo_loop.ideal_loop import ideal_step
 
 __all__ = ["Prediction", "compare_with_theory", "spread_of_per_run_estimates"]
 

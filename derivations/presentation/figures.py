@@ -147,7 +147,7 @@ def explorer_figure(gain: float, period: float, delay: int = 1, samples: int = 4
     """Poles of ``z^d (z - 1) + gT`` with the unit circle, and the step response.
 
     The ideal loop of the report with ``d`` samples of delay: left, its
-    poles (:func:`~derivations.ideal_loop.loop_poles`) in the z-plane;
+    poles (:func:`~derivations.servo_loop.ideal_loop.loop_poles`) in the z-plane;
     right, ``θ(kT)/θ_d`` by the loop's own recursion, drawn as samples
     against time in seconds.  The view of the interactive explorer.
 
@@ -183,7 +183,7 @@ def explorer_grid_gains(delay: int) -> tuple[float, ...]:
     >>> [explorer_grid_gains(d) for d in (0, 3)]
     [(0.1, 0.25, 0.5, 0.9, 2.2), (0.1, 0.25, 0.49, 0.5, 0.9)]
     """
-    from ..delay import gain_bound_closed_form  # noqa: PLC0415
+    from ..servo_loop.delay import gain_bound_closed_form  # noqa: PLC0415
 
     unstable = float(f"{1.1 * float(gain_bound_closed_form(delay, 1)):.2g}")
     return tuple(sorted((0.1, 0.25, 0.5, 0.9, unstable)))
@@ -235,8 +235,8 @@ def _draw_poles(ax, poles, lim, *, ms=9):
 def _explorer_figure(gain, period, delay, samples):
     import numpy as np  # noqa: PLC0415
 
-    from ..delay import gain_bound_closed_form  # noqa: PLC0415
-    from ..ideal_loop import ideal_step, loop_poles  # noqa: PLC0415
+    from ..servo_loop.delay import gain_bound_closed_form  # noqa: PLC0415
+    from ..servo_loop.ideal_loop import ideal_step, loop_poles  # noqa: PLC0415
 
     x = gain * period
     poles = loop_poles(x, delay)
@@ -271,8 +271,8 @@ def _explorer_figure(gain, period, delay, samples):
 def _explorer_grid_figure(delay, gains, samples):
     import numpy as np  # noqa: PLC0415
 
-    from ..delay import gain_bound_closed_form  # noqa: PLC0415
-    from ..ideal_loop import ideal_step, loop_poles  # noqa: PLC0415
+    from ..servo_loop.delay import gain_bound_closed_form  # noqa: PLC0415
+    from ..servo_loop.ideal_loop import ideal_step, loop_poles  # noqa: PLC0415
 
     xs = tuple(explorer_grid_gains(delay) if gains is None else gains)
     bound = float(gain_bound_closed_form(delay, 1))

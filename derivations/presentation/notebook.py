@@ -50,7 +50,7 @@ def setup() -> None:
             "config",
             "InlineBackend.print_figure_kwargs = {'bbox_inches': 'tight', 'metadata': {'Software': None}}",
         )
-        from .figure_text import install_png_formatter  # noqa: PLC0415
+        from ..i18n.figure_text import install_png_formatter  # noqa: PLC0415
 
         install_png_formatter(ip, bbox_inches="tight", metadata={"Software": None})
 

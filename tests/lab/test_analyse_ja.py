@@ -17,12 +17,12 @@ import polib
 import pytest
 import test_bad_input_lab as battery
 
+from derivations.i18n.catalog import JAPANESE, placeholders
 from derivations.lab import analyse, messages
 from derivations.lab.analyse import main
 from derivations.lab.messages import Messages, display_width, language_from_environment
 from derivations.lab.runs import data_directory
 from derivations.presentation.glossary import GLOSSARY
-from derivations.presentation.i18n import JAPANESE, placeholders
 
 ROOT = Path(__file__).resolve().parents[2]
 TABLE3 = data_directory() / "table3_g1.0_T0.1.csv"

@@ -18,8 +18,8 @@ ROOT = Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(ROOT / "tools"))
 import build_handouts  # noqa: E402
 
+from derivations.i18n.catalog import JAPANESE  # noqa: E402
 from derivations.presentation.glossary import GLOSSARY  # noqa: E402
-from derivations.presentation.i18n import JAPANESE  # noqa: E402
 
 pytestmark = pytest.mark.slow
 

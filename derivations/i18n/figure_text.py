@@ -3,7 +3,7 @@
 A figure's titles, axis labels, legend entries and annotations are its
 ``matplotlib.text.Text`` artists.  :func:`figure_templates` lists those that
 hold English words, as catalog templates (numbers and math as placeholders,
-see :mod:`derivations.presentation.i18n`).  :func:`translated_texts` swaps
+see :mod:`derivations.i18n.catalog`).  :func:`translated_texts` swaps
 them for their translations for the time of one drawing and restores them.
 
 :func:`install_png_formatter` makes every figure a notebook displays carry,
@@ -22,7 +22,7 @@ Examples
 >>> _ = ax.set_xlabel("time [s]"); _ = ax.set_title("g = 1.0, T = 0.1")
 >>> figure_templates(fig)
 ['time [s]']
->>> from derivations.presentation.i18n import Catalog
+>>> from derivations.i18n.catalog import Catalog
 >>> with translated_texts(fig, Catalog({"time [s]": "時間 [s]"})) as missing:
 ...     ax.get_xlabel(), missing
 ('時間 [s]', [])
@@ -37,7 +37,7 @@ import os
 from contextlib import contextmanager
 from functools import lru_cache
 
-from .i18n import Catalog, MissingTranslation, load_catalog, needs_translation, template_of
+from .catalog import Catalog, MissingTranslation, load_catalog, needs_translation, template_of
 
 __all__ = ["figure_templates", "translated_texts", "install_png_formatter", "CATALOGS_VARIABLE"]
 

@@ -23,8 +23,8 @@ from __future__ import annotations
 import mpmath
 import sympy as sp
 
-from . import _checks
-from .errors import InvalidArgumentError, InvalidTypeError
+from .. import _checks
+from ..errors import InvalidArgumentError, InvalidTypeError
 
 __all__ = ["unified_step", "unified_step_differences", "unified_step_values"]
 
@@ -102,8 +102,8 @@ def unified_step_differences(g, T, k) -> dict[str, sp.Expr]:
     g = _checks.as_symbol(g, "g")
     T = _checks.as_symbol(T, "T")
     k = _checks.as_symbol(k, "k")
-    from .closed_loop import closed_loop  # noqa: PLC0415  (the pipeline under test)
-    from .step import step_response  # noqa: PLC0415
+    from ..closed_loop import closed_loop  # noqa: PLC0415  (the pipeline under test)
+    from ..step import step_response  # noqa: PLC0415
 
     z = sp.Dummy("z")
     x = sp.Dummy("x", positive=True)

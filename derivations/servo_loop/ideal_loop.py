@@ -28,9 +28,9 @@ import math
 
 import numpy as np
 
-from ._checks import check_delay
-from .errors import InvalidArgumentError
-from .metrics import step_metrics
+from .._checks import check_delay
+from ..errors import InvalidArgumentError
+from ..metrics import step_metrics
 
 __all__ = ["loop_poles", "spectral_radius", "ideal_step", "metrics_against_gain"]
 

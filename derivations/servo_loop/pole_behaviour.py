@@ -5,7 +5,7 @@ A z-plane pole ``p = ρ e^{iφ}`` corresponds to the continuous pole
 natural frequency is ``ω_n = |s|`` and the damping ratio ``ζ = -σ / |s|``.
 For the report's loop ``z^2 - z + x`` (``x = gT``) the poles are
 ``ρ e^{±iφ}`` with ``ρ = √x``, ``cos φ = 1/(2√x)`` (see
-:mod:`derivations.unified_step`); the step error is bounded by the envelope
+:mod:`derivations.servo_loop.unified_step`); the step error is bounded by the envelope
 ``ρ^k / sin φ``, which gives a settling estimate in samples.
 
 Sources: Ogata, *Discrete-Time Control Systems*, 2nd ed., §4-2 (mapping
@@ -19,8 +19,8 @@ from __future__ import annotations
 import cmath
 import math
 
-from . import _checks
-from .errors import InvalidArgumentError, InvalidTypeError
+from .. import _checks
+from ..errors import InvalidArgumentError, InvalidTypeError
 
 __all__ = [
     "continuous_equivalent",
@@ -98,7 +98,7 @@ def report_loop_polar(x) -> tuple[float, complex]:
 def settling_samples_bound(x, band: float = 0.05) -> float:
     """Samples after which the step error of ``gT/(z^2 - z + gT)`` stays below ``band``.
 
-    From the envelope of :func:`~derivations.unified_step.unified_step`:
+    From the envelope of :func:`~derivations.servo_loop.unified_step.unified_step`:
     ``|θ(k)/r - 1| <= ρ^k / sin φ`` for complex poles (``x > 1/4``),
     ``<= p_1^{k+1} / (p_1 - p_2)`` for real poles (``x < 1/4``), and
     ``(k+1)/2^k`` at the double pole.  The exact settling sample is at most

@@ -17,8 +17,8 @@ from __future__ import annotations
 
 import sympy as sp
 
-from . import _checks
-from .stability import stable_interval
+from .. import _checks
+from ..stability import stable_interval
 
 __all__ = ["report_characteristic_polynomial", "stable_gain_interval", "gain_bound_closed_form"]
 
