@@ -27,7 +27,7 @@ $(STAMP): environment.txt pyproject.toml
 	@touch $@
 
 handouts: $(STAMP)
-	$(PY) tools/build_handouts.py
+	$(PY) -m tools.handouts
 
 test: lint
 	$(PYTEST)
@@ -46,27 +46,27 @@ format: $(STAMP)
 # Re-execute every notebook in place (after a library change); nbval in
 # `make test` then compares the stored outputs with fresh runs.
 notebooks: $(STAMP)
-	$(PY) tools/run_notebooks.py
+	$(PY) -m tools.run_notebooks
 
 # After `make notebooks`: new English -> empty entries, changed English -> fuzzy;
 # then list every entry left to translate (exit 1 while any is left).
 translations: $(STAMP)
-	$(PY) tools/i18n.py update
-	$(PY) tools/i18n.py check
+	$(PY) -m tools.catalogs update
+	$(PY) -m tools.catalogs check
 
 docs: $(STAMP)
-	$(PY) tools/build_site.py
+	$(PY) -m tools.build_site
 
 # Benchmarks (never part of the tests): the core timings, then servo-z side by
 # side with lcapy, python-control, scipy and nbconvert -> bench/RESULTS.md.
 bench: $(STAMP)
 	$(PY) -m pip install --quiet --disable-pip-version-check -r bench/requirements.txt
-	$(PY) bench/bench_core.py
-	$(PY) bench/bench_plants.py
-	$(PY) bench/bench_compare.py
-	$(PY) bench/bench_lab.py
-	$(PY) bench/bench_builder.py
-	$(PY) bench/bench_handouts.py
+	$(PY) -m bench.bench_core
+	$(PY) -m bench.bench_plants
+	$(PY) -m bench.bench_compare
+	$(PY) -m bench.bench_lab
+	$(PY) -m bench.bench_builder
+	$(PY) -m bench.bench_handouts
 
 clean:
 	rm -rf build

@@ -2,7 +2,7 @@
 
 Run with ``make bench`` (or ``.venv/bin/python bench/bench_builder.py``);
 writes ``bench/RESULTS_builder.md``.  Each case is a one-cell notebook built
-by ``tools/build_handouts.py`` in its own process; the peak memory is the
+by ``tools.handouts`` in its own process; the peak memory is the
 largest resident set of that process and of every process it waited for
 (the kernel, pandoc), from ``getrusage(RUSAGE_CHILDREN)`` measured in a
 fresh intermediate process per case.
@@ -28,7 +28,7 @@ import nbformat
 from nbformat.v4 import new_code_cell, new_markdown_cell, new_notebook, new_output
 
 ROOT = Path(__file__).resolve().parents[1]
-BUILDER = ROOT / "tools" / "build_handouts.py"
+BUILDER = ["-m", "tools.handouts"]  # run from ROOT
 TARGET_SECONDS, TARGET_MB, TARGET_PAGES = 30, 1024, 3
 
 MANY_LINES = "for i in range(100_000):\n    print(f'{i:06d}', 'z' * 92)"  # 100,000 x 100 B
@@ -62,11 +62,11 @@ def one(index: int) -> dict:
     with tempfile.TemporaryDirectory() as tmp:
         path = Path(tmp) / "01_runaway.ipynb"
         _notebook(path, source, stored)
-        cmd = [sys.executable, str(BUILDER), str(path), "--out", str(Path(tmp) / "out")]
+        cmd = [sys.executable, *BUILDER, str(path), "--out", str(Path(tmp) / "out")]
         if stored is not None:
             cmd.append("--stored")
         t0 = time.perf_counter()
-        proc = subprocess.run(cmd, capture_output=True, text=True, timeout=600)
+        proc = subprocess.run(cmd, capture_output=True, text=True, timeout=600, cwd=ROOT)
         seconds = time.perf_counter() - t0
         peak_mb = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss / 1024
         pdf = Path(tmp) / "out" / "01_runaway.pdf"

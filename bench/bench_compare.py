@@ -39,11 +39,9 @@ import numpy as np
 import sympy as sp
 from sympy.core.cache import clear_cache
 
-ROOT = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(ROOT))
-sys.path.insert(0, str(ROOT / "tools"))
+from derivations import stable_interval, step_response, zoh_discretize
 
-from derivations import stable_interval, step_response, zoh_discretize  # noqa: E402
+ROOT = Path(__file__).resolve().parents[1]
 
 z, s = sp.symbols("z s")
 k = sp.Symbol("k", integer=True, nonnegative=True)
@@ -365,7 +363,8 @@ def _best_of(n, cmd, **kw):
 
 def bench_handouts(quick: bool):
     import nbformat  # noqa: PLC0415
-    import run_notebooks  # noqa: PLC0415
+
+    from tools import run_notebooks  # noqa: PLC0415
 
     py = sys.executable
     out = {}
@@ -373,7 +372,7 @@ def bench_handouts(quick: bool):
         tmp = Path(tmp)
         seconds, proc = _best_of(
             1 if quick else 2,
-            [py, str(ROOT / "tools" / "build_handouts.py"), "--out", str(tmp / "full")],
+            [py, "-m", "tools.handouts", "--out", str(tmp / "full")],
             cwd=ROOT,
         )
         out["full build"] = seconds if proc.returncode == 0 else float("nan")
@@ -381,7 +380,8 @@ def bench_handouts(quick: bool):
             1 if quick else 3,
             [
                 py,
-                str(ROOT / "tools" / "build_handouts.py"),
+                "-m",
+                "tools.handouts",
                 "--stored",
                 "--out",
                 str(tmp / "stored"),

@@ -18,9 +18,7 @@ import time
 import sympy as sp
 from sympy.core.cache import clear_cache
 
-sys.path.insert(0, str(__import__("pathlib").Path(__file__).resolve().parents[1]))
-
-from derivations import (  # noqa: E402
+from derivations import (
     bilinear,
     characteristic_polynomial,
     closed_loop,

@@ -25,12 +25,11 @@ from pathlib import Path
 
 import numpy as np
 
-ROOT = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(ROOT))
+from derivations.lab.identification import identify
+from derivations.lab.runs import bundled_runs
+from derivations.lab.servo_model import simulate
 
-from derivations.lab.identification import identify  # noqa: E402
-from derivations.lab.runs import bundled_runs  # noqa: E402
-from derivations.lab.servo_model import simulate  # noqa: E402
+ROOT = Path(__file__).resolve().parents[1]
 
 TARGET_SECONDS, TARGET_MB = 10.0, 500.0
 # The peak RSS of children accumulates over every child waited for, so each

@@ -32,10 +32,7 @@ import mpmath
 import sympy as sp
 from sympy.core.cache import clear_cache
 
-ROOT = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(ROOT))
-
-from derivations import (  # noqa: E402
+from derivations import (
     characteristic_polynomial,
     closed_loop,
     evaluate_sequence,
@@ -43,6 +40,8 @@ from derivations import (  # noqa: E402
     step_response,
     zoh_discretize,
 )
+
+ROOT = Path(__file__).resolve().parents[1]
 
 s, z = sp.symbols("s z")
 k = sp.Symbol("k", integer=True, nonnegative=True)

@@ -15,7 +15,7 @@
 --   since pandoc's Typst writer drops \tag.  The tag is passed to Typst as
 --   an escaped string, never as code.
 --
--- Safety (the notebook is untrusted input; tools/build_handouts.py acts on
+-- Safety (the notebook is untrusted input; tools/handouts/ acts on
 -- what this filter reports in the file named by $SERVOZ_REPORT):
 -- * Raw Typst in the input (a raw cell, a {=typst} block) is never passed
 --   through: it is replaced by a visible note.

@@ -1,7 +1,7 @@
 """Build the HTML site: the notebooks (stored outputs) and the API reference.
 
-    python tools/build_site.py                # -> build/site/index.html
-    python tools/build_site.py --out DIR
+    python -m tools.build_site                # -> build/site/index.html
+    python -m tools.build_site --out DIR
 
 The Sphinx sources in ``docs/`` and the notebooks are staged into
 ``build/site-src/`` (sources are never touched, notebooks never executed),
@@ -63,7 +63,7 @@ def build(out: Path) -> int:
 
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(
-        prog="python tools/build_site.py", description=__doc__.split("\n\n")[0]
+        prog="python -m tools.build_site", description=__doc__.split("\n\n")[0]
     )
     parser.add_argument(
         "--out",

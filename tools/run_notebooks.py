@@ -1,8 +1,8 @@
 """Execute the notebooks: in place (refresh stored outputs) or into a build folder.
 
-    python tools/run_notebooks.py                      # every notebook, in place
-    python tools/run_notebooks.py --out build/executed # fresh copies, sources untouched
-    python tools/run_notebooks.py notebooks/02_stability.ipynb --timeout 60
+    python -m tools.run_notebooks                      # every notebook, in place
+    python -m tools.run_notebooks --out build/executed # fresh copies, sources untouched
+    python -m tools.run_notebooks notebooks/02_stability.ipynb --timeout 60
 
 Each notebook runs in a fresh kernel of this Python, with the notebook's
 folder as working directory.  Outputs are made reproducible: execution
@@ -30,16 +30,13 @@ import time
 import warnings
 from pathlib import Path
 
-# nbformat validates with jsonschema, whose optional IRI format checker
-# (rfc3987_syntax) compiles a grammar for about 1 s when imported; no notebook
-# schema uses that format, so every tool here starts without it.
-sys.modules.setdefault("rfc3987_syntax", None)
+import nbformat
+from nbclient import NotebookClient
+from nbclient.exceptions import CellExecutionError, CellTimeoutError, DeadKernelError
 
-import nbformat  # noqa: E402
-from nbclient import NotebookClient  # noqa: E402
-from nbclient.exceptions import CellExecutionError, CellTimeoutError, DeadKernelError  # noqa: E402
+from derivations._atomic import write_bytes_atomically
 
-from derivations._atomic import write_bytes_atomically  # noqa: E402
+from .errors import BadNotebook, NotebookError
 
 ROOT = Path(__file__).resolve().parent.parent
 NOTEBOOKS = ROOT / "notebooks"
@@ -56,14 +53,6 @@ ANSI = re.compile(
 def strip_ansi(text: str) -> str:
     """Remove terminal colour and cursor codes (``ESC [ ... m`` and friends)."""
     return ANSI.sub("", text)
-
-
-class NotebookError(RuntimeError):
-    """A notebook failed to execute; the message names the notebook and cell."""
-
-
-class BadNotebook(ValueError):
-    """A file is not a usable notebook; the message names the file and says why."""
 
 
 def notebook_paths() -> list[Path]:
@@ -223,7 +212,7 @@ def positive_int(text: str) -> int:
 
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(
-        prog="python tools/run_notebooks.py", description=__doc__.split("\n\n")[0]
+        prog="python -m tools.run_notebooks", description=__doc__.split("\n\n")[0]
     )
     parser.add_argument(
         "notebooks", nargs="*", type=Path, help="default: every notebook in notebooks/"

@@ -10,7 +10,7 @@ are marked ``slow``.
 
 Exit status: 1 when a notebook fails while executing (a cell raised, timed
 out, killed the kernel), 2 for every other failure (see the docstrings of
-``tools/build_handouts.py`` and ``tools/run_notebooks.py``).
+``tools.handouts`` and ``tools.run_notebooks``).
 """
 
 from __future__ import annotations
@@ -33,10 +33,10 @@ from nbformat.v4 import (
     new_raw_cell,
 )
 
+from tools import run_notebooks
+from tools.handouts import build as build_handouts
+
 ROOT = Path(__file__).resolve().parents[2]
-sys.path.insert(0, str(ROOT / "tools"))
-import build_handouts  # noqa: E402
-import run_notebooks  # noqa: E402
 
 # a 1x1 PNG
 PNG = base64.b64decode(
@@ -199,11 +199,12 @@ def test_a_bad_file_is_refused_before_any_notebook_runs(folder, out, capsys):
     assert_clean_failure(code_, err, out, 2, NAME, "invalid JSON")
 
 
-@pytest.mark.parametrize("tool", ["build_handouts.py", "run_notebooks.py"])
+@pytest.mark.parametrize("tool", ["tools.handouts", "tools.run_notebooks"])
 def test_no_traceback_from_the_command_line(folder, tmp_path, tool):
     path = write(folder, '{"nbformat": 4, "cells": "oops"}')
     proc = subprocess.run(
-        [sys.executable, str(ROOT / "tools" / tool), str(path), "--out", str(tmp_path / "o")],
+        [sys.executable, "-m", tool, str(path), "--out", str(tmp_path / "o")],
+        cwd=ROOT,
         capture_output=True,
         text=True,
         timeout=120,

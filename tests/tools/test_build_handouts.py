@@ -7,15 +7,13 @@ test runs in seconds.
 
 import re
 import shutil
-import sys
 from pathlib import Path
 
 import pypdf
 import pytest
 from conftest import make_notebook
 
-sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "tools"))
-import build_handouts  # noqa: E402
+from tools.handouts import build as build_handouts
 
 pytestmark = pytest.mark.slow  # kernels and typst: left out of `make check`
 

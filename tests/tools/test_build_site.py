@@ -1,15 +1,11 @@
 """make docs: the HTML site builds without a warning and documents every public name."""
 
 import importlib
-import sys
-from pathlib import Path
 
 import pytest
 
 import derivations
-
-sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "tools"))
-import build_site  # noqa: E402
+from tools import build_site
 
 pytestmark = pytest.mark.slow
 

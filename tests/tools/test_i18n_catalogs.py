@@ -1,15 +1,14 @@
-"""The Japanese catalogs: complete, in step with the notebooks, well formed; `i18n.py update` merges."""
+"""The Japanese catalogs: complete, in step with the notebooks, well formed; `python -m tools.catalogs update` merges."""
 
-import sys
 from pathlib import Path
 
 import nbformat
 import polib
 import pytest
 
+from tools import catalogs as i18n
+
 ROOT = Path(__file__).resolve().parents[2]
-sys.path.insert(0, str(ROOT / "tools"))
-import i18n  # noqa: E402
 
 CATALOGS = i18n.catalogs()
 
@@ -19,7 +18,9 @@ def test_catalog_is_complete_and_in_step(path, units, title):
     po = polib.pofile(str(path))
     ids = {e.msgid for e in po if not e.obsolete}
     wanted = {u for u, _, _ in units}
-    assert wanted - ids == set(), f"{title}: source text without an entry (run i18n.py update)"
+    assert wanted - ids == set(), (
+        f"{title}: source text without an entry (run python -m tools.catalogs update)"
+    )
     assert ids - wanted == set(), f"{path.name}: entries whose English is gone"
     assert i18n.problems(path) == []  # translated, not fuzzy, well formed
 

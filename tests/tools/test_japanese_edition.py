@@ -6,7 +6,6 @@ the second build must give the same bytes.
 """
 
 import re
-import sys
 import unicodedata
 from pathlib import Path
 
@@ -14,12 +13,12 @@ import nbformat
 import pypdf
 import pytest
 
-ROOT = Path(__file__).resolve().parents[2]
-sys.path.insert(0, str(ROOT / "tools"))
-import build_handouts  # noqa: E402
+from derivations.i18n.catalog import JAPANESE
+from derivations.presentation.glossary import GLOSSARY
+from tools.handouts import build as build_handouts
+from tools.handouts.editions import HANDOUT_TEXTS
 
-from derivations.i18n.catalog import JAPANESE  # noqa: E402
-from derivations.presentation.glossary import GLOSSARY  # noqa: E402
+ROOT = Path(__file__).resolve().parents[2]
 
 pytestmark = pytest.mark.slow
 
@@ -168,7 +167,7 @@ def test_missing_and_fuzzy_translations_fail_the_build(tmp_path):
         po.save(str(locale / "01_demo.po"))
 
     words = polib.POFile()
-    for text in build_handouts.HANDOUT_TEXTS:
+    for text in HANDOUT_TEXTS:
         words.append(polib.POEntry(msgid=text, msgstr="訳" + text))
     words.save(str(locale / "_handouts.po"))
     args = [

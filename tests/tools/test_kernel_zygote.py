@@ -1,17 +1,16 @@
 """Forked kernels: the same start as a fresh kernel, and nothing left running afterwards."""
 
 import os
-import sys
 import time
 from pathlib import Path
 
 import pytest
 from conftest import make_notebook
 
+from tools import run_notebooks
+from tools.handouts import build as build_handouts
+
 ROOT = Path(__file__).resolve().parents[2]
-sys.path.insert(0, str(ROOT / "tools"))
-import build_handouts  # noqa: E402
-import run_notebooks  # noqa: E402
 
 pytestmark = pytest.mark.slow
 

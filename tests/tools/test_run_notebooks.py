@@ -1,14 +1,10 @@
-"""tools/run_notebooks.py: a failing notebook names itself and its cell, and writes nothing."""
-
-import sys
-from pathlib import Path
+"""tools.run_notebooks: a failing notebook names itself and its cell, and writes nothing."""
 
 import nbformat
 import pytest
 from conftest import make_notebook as make
 
-sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "tools"))
-import run_notebooks as runner  # noqa: E402
+from tools import run_notebooks as runner
 
 pytestmark = pytest.mark.slow  # kernels and typst: left out of `make check`
 

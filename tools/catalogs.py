@@ -1,9 +1,9 @@
 """Keep the Japanese translation catalogs in step with the English notebooks.
 
-    python tools/i18n.py update     # extract new and changed English text into the catalogs
-    python tools/i18n.py check      # untranslated, fuzzy and malformed entries (exit 1 if any)
-    python tools/i18n.py check notebooks/locale/ja/03_step_response.po   # one catalog
-    python tools/i18n.py stats      # entries per catalog
+    python -m tools.catalogs update     # extract new and changed English text into the catalogs
+    python -m tools.catalogs check      # untranslated, fuzzy and malformed entries (exit 1 if any)
+    python -m tools.catalogs check notebooks/locale/ja/03_step_response.po   # one catalog
+    python -m tools.catalogs stats      # entries per catalog
 
 One catalog per notebook, ``notebooks/locale/ja/<notebook>.po`` (gettext PO,
 read and written with ``polib``; open it in Poedit or any text editor), and
@@ -34,22 +34,22 @@ import re
 import sys
 from pathlib import Path
 
-ROOT = Path(__file__).resolve().parent.parent
-sys.path.insert(0, str(ROOT))
-sys.path.insert(0, str(ROOT / "tools"))
+import nbformat
+import polib
 
-import nbformat  # noqa: E402
-import polib  # noqa: E402
-from translate_notebook import translate_cell  # noqa: E402
-
-from derivations.i18n.catalog import (  # noqa: E402
+from derivations.i18n.catalog import (
     JAPANESE,
     VERBATIM,
     Recorder,
     placeholders,
 )
-from derivations.presentation.glossary import GLOSSARY  # noqa: E402
+from derivations.presentation.glossary import GLOSSARY
 
+from .errors import CatalogError
+from .handouts.editions import HANDOUT_TEXTS
+from .handouts.translate import translate_cell
+
+ROOT = Path(__file__).resolve().parent.parent
 NOTEBOOKS = ROOT / "notebooks"
 LOCALE = NOTEBOOKS / "locale"
 HANDOUT_CATALOG = LOCALE / "ja" / "_handouts.po"
@@ -74,13 +74,7 @@ def notebook_units(nb) -> list[tuple[str, str, bool]]:
 
 def handout_units() -> list[tuple[str, str, bool]]:
     """The builder's own words (title block, contents, notes on cut outputs)."""
-    import build_handouts  # noqa: PLC0415
-
-    return [(t, "build_handouts.py", "{" in t) for t in build_handouts.HANDOUT_TEXTS]
-
-
-class CatalogError(ValueError):
-    """A catalog or notebook that cannot be read; the message names the file."""
+    return [(t, "build_handouts.py", "{" in t) for t in HANDOUT_TEXTS]
 
 
 def _read_po(path: Path) -> polib.POFile:
@@ -103,7 +97,7 @@ def merge(path: Path, units: list[tuple[str, str, bool]], title: str) -> tuple[i
         "Content-Type": "text/plain; charset=UTF-8",
         "Content-Transfer-Encoding": "8bit",
     }
-    po.header = f"Japanese translation of {title}.\nUpdate with: python tools/i18n.py update"
+    po.header = f"Japanese translation of {title}.\nUpdate with: python -m tools.catalogs update"
     seen: dict[str, polib.POEntry] = {}
     for msgid, where, generated in units:
         if msgid in seen:
@@ -201,7 +195,7 @@ def malformed(msgid: str, msgstr: str, keep_english: bool = False) -> list[str]:
 def problems(path: Path) -> list[str]:
     """Untranslated, fuzzy and malformed entries of one catalog, one line each."""
     if not path.exists():
-        return [f"{_rel(path)}: missing (run: python tools/i18n.py update)"]
+        return [f"{_rel(path)}: missing (run: python -m tools.catalogs update)"]
     try:
         po = _read_po(path)
     except CatalogError as exc:

@@ -23,11 +23,9 @@ import copy
 
 from derivations.i18n.catalog import Catalog, MissingTranslation
 
+from ..errors import TranslationError
+
 __all__ = ["TranslationError", "translate_cell", "translate_notebook", "strip_translation_metadata"]
-
-
-class TranslationError(RuntimeError):
-    """A text without a usable translation; the message names notebook, cell and text."""
 
 
 def _text(value) -> str:
@@ -70,7 +68,7 @@ def translate_cell(cell, catalog: Catalog, drawings: bool = True) -> None:
     """Translate one cell in place: Markdown, or a code cell's outputs (see the module docstring).
 
     ``drawings=False`` looks the figures' texts up but keeps their PNG (the
-    stored notebooks hold no Japanese drawing): what ``tools/i18n.py`` uses,
+    stored notebooks hold no Japanese drawing): what ``tools.catalogs`` uses,
     with a :class:`~derivations.i18n.catalog.Recorder`, to learn which
     entries a notebook needs -- so extraction and translation cannot disagree.
     """
@@ -89,7 +87,7 @@ def translate_notebook(nb, catalog: Catalog, name: str):
             translate_cell(cell, catalog)
         except MissingTranslation as exc:
             raise TranslationError(
-                f"{name}: cell {index}: {exc} (run python tools/i18n.py update, then translate "
+                f"{name}: cell {index}: {exc} (run python -m tools.catalogs update, then translate "
                 f"it in notebooks/locale/ja/{name.removesuffix('.ipynb')}.po)"
             ) from None
     return nb

@@ -17,11 +17,11 @@ stays alive as long as the kernel does, passing on SIGINT and SIGTERM.  If
 the client is killed, the kernel notices that the socket closed and exits;
 if the zygote ends, its kernels' parent poller ends them too.
 
-    python tools/kernel_zygote.py serve SOCKET
-    python tools/kernel_zygote.py client SOCKET CONNECTION_FILE [kernel arguments...]
+    python tools/handouts/kernel_zygote.py serve SOCKET
+    python tools/handouts/kernel_zygote.py client SOCKET CONNECTION_FILE [kernel arguments...]
 
 :func:`kernel_spec_dir` writes the Jupyter kernel spec whose command is
-the client; ``tools/build_handouts.py`` uses it (``--no-zygote`` turns it
+the client; ``tools.handouts`` uses it (``--no-zygote`` turns it
 off).  The mechanism is the one of Android's zygote and of
 ``multiprocessing``'s forkserver; it needs ``fork`` (Linux, macOS).
 """
