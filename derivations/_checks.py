@@ -269,3 +269,29 @@ def real_symbols(exprs, exclude=frozenset()):
             mapping[sp.Dummy(sym.name, real=True)] = sym
     restore = SymbolRestore(mapping)
     return [e.xreplace(restore.inverse) for e in exprs], restore
+
+
+def check_polynomial(
+    expr, var: sp.Symbol, name: str = "poly", *, min_degree: int = 1, expanded: bool = False
+) -> int:
+    """Validate ``expr`` as a polynomial in ``var`` as :func:`as_polynomial` does; its degree.
+
+    No ``Poly`` is built: for coefficients full of ``exp`` atoms that costs
+    seconds (the degree is read off the expanded terms instead).
+    """
+    var = as_symbol(var, "variable")
+    if isinstance(expr, sp.Poly):
+        expr = expr.as_expr()
+    expr = as_expr(expr, name)
+    if var not in expr.free_symbols:
+        raise InvalidArgumentError(_wrong_variable_message(expr, var, f"{name} = {expr}"))
+    if not expanded:
+        expr = sp.expand(expr)
+    if not expr.is_polynomial(var):
+        raise InvalidArgumentError(f"{name} = {expr} is not a polynomial in {var}")
+    degree = max(int(term.as_powers_dict().get(var, 0)) for term in sp.Add.make_args(expr))
+    if degree < min_degree:
+        raise InvalidArgumentError(
+            f"{name} = {expr} has degree {degree} in {var}; need >= {min_degree}"
+        )
+    return degree

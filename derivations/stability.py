@@ -23,7 +23,7 @@ from fractions import Fraction
 import mpmath
 import sympy as sp
 
-from . import _checks
+from . import _checks, _circle_crossings
 from ._constants import (
     _interval,
     _Unsupported,
@@ -217,11 +217,14 @@ def _determinant(M) -> object:
     return constant if n % 2 == 0 else -constant
 
 
-def _boundary_polynomials(P: sp.Expr, z: sp.Symbol, x: sp.Symbol) -> list[sp.Expr]:
+def _boundary_polynomials(
+    P: sp.Expr, z: sp.Symbol, x: sp.Symbol, complex_boundary: bool = True
+) -> list[sp.Expr]:
+    """P(1), P(-1), the leading coefficient and (unless not wanted) the Hurwitz minor, in x."""
     poly = sp.Poly(P, z)
     n = poly.degree()
     boundaries = [poly.eval(1), poly.eval(-1), poly.LC()]
-    if n >= 2 and sp.expand(poly.eval(-1)) != 0:  # else never stable: a root at z = -1
+    if complex_boundary and n >= 2 and sp.expand(poly.eval(-1)) != 0:  # else a root at z = -1
         w = sp.Dummy("w")
         Q = bilinear(P, z, w)
         if sp.Poly(Q, w).degree() == n:
@@ -285,6 +288,8 @@ def _factors_in(expr: sp.Expr, x: sp.Symbol) -> list[sp.Poly]:
     certified numeric roots.
     """
     poly = sp.Poly(expr, x)
+    if poly.degree() == 1:
+        return [poly]  # factoring a linear polynomial over the generators only costs time
     if poly.domain.is_ZZ or poly.domain.is_QQ or poly.degree() <= 2:
         return [sp.Poly(f, x) for f, _ in sp.factor_list(expr, x)[1]]
     (power,), rest = poly.terms_gcd()
@@ -328,17 +333,37 @@ def _real_roots(expr: sp.Expr, x: sp.Symbol, consts) -> list[sp.Expr]:
 
 
 def _stable_set_in_x(P: sp.Expr, z: sp.Symbol, x: sp.Symbol, consts) -> sp.Set:
-    def stable_at(value):
-        coeffs = sp.Poly(P.subs(x, value), z).all_coeffs()
-        if all(c == 0 for c in coeffs):
-            return False
-        return is_schur_stable([consts.restore(c) for c in coeffs])
+    # high degree with transcendental constants: the crossings of the circle
+    # certified numerically instead of the Hurwitz determinant (minutes in sympy)
+    split = _circle_crossings.split(P, z, x, consts)
+    if split is not None:
 
-    boundaries = _boundary_polynomials(P, z, x)
+        def stable_at(value):  # coefficients A + value B, never the whole P substituted
+            decided = _circle_crossings.schur_at(split, value)
+            if decided is not None:
+                return decided
+            coeffs = [a + value * b for a, b in zip(split.a_exact, split.b_exact)][::-1]
+            if all(c == 0 for c in coeffs):
+                return False
+            return is_schur_stable(coeffs)
+
+    else:
+
+        def stable_at(value):
+            coeffs = sp.Poly(P.subs(x, value), z).all_coeffs()
+            if all(c == 0 for c in coeffs):
+                return False
+            return is_schur_stable([consts.restore(c) for c in coeffs])
+
     candidates = {}
-    for b in boundaries:
-        for r in _real_roots(b, x, consts):
-            value = consts.restore(r)
+    if split is None:
+        for b in _boundary_polynomials(P, z, x):
+            for r in _real_roots(b, x, consts):
+                value = consts.restore(r)
+                candidates[sp.N(value, _DIGITS)] = value
+    else:  # P(1), P(-1), the leading coefficient, then the circle, from the coefficients
+        crossings = _circle_crossings.crossings(split.a_exact, split.b_exact)
+        for value in split.boundary_roots(consts) + crossings:
             candidates[sp.N(value, _DIGITS)] = value
     keys = sorted(candidates)
     merged: list[tuple[sp.Float, sp.Expr]] = []
@@ -433,8 +458,8 @@ def stable_interval(poly, z, param):
     if param == z:
         raise InvalidArgumentError(f"param must be a symbol other than z = {z}")
     P = _checks.exact(poly, "poly")
-    _checks.as_polynomial(P, z, "poly")  # validates only: Poly rewrites exp coefficients
-    P = sp.expand(P)  # (exp(-1/10) as exp(1/10)^-1 ...), which multiplies the generators
+    P = sp.expand(P)  # not Poly: it rewrites exp(-1/10) as exp(1/10)^-1 (more generators)
+    _checks.check_polynomial(P, z, "poly", expanded=True)  # validates only
     if P.has(sp.I):
         raise InvalidArgumentError(
             f"poly = {P} has complex coefficients; stable_interval needs real ones "
