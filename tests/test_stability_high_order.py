@@ -17,7 +17,10 @@ T = sp.Rational(1, 10)
 
 PLANTS = {
     "five real poles": (1 / ((s + 1) * (s + 2) * (s + 3) * (s + 4) * (s + 5)), 0),
-    "order 6, a complex pair": (1 / ((s + 1) * (s + 2) * (s + 3) * (s + 4) * (s**2 + 2 * s + 5)), 0),
+    "order 6, a complex pair": (
+        1 / ((s + 1) * (s + 2) * (s + 3) * (s + 4) * (s**2 + 2 * s + 5)),
+        0,
+    ),
     "order 8, two pairs and a zero": (
         (s + 3) / ((s + 1) * (s + 2) * (s + 4) * (s + 5) * (s**2 + s + 1) * (s**2 + 2 * s + 10)),
         0,
