@@ -145,3 +145,11 @@ def _common_field(polys):
     for p in polys[1:]:
         dom = dom.unify(p.domain)
     return dom if dom.is_Field else dom.get_field()
+
+
+def has_complex_coefficients(fraction) -> bool:
+    """True if a coefficient is not real (holds I, or a constant that is not real)."""
+    polys = [fraction.numerator] + [f for f, _ in fraction.factors]
+    return any(p.domain.is_ZZ_I or p.domain.is_QQ_I or p.has(sp.I) for p in polys) or bool(
+        sp.sympify(fraction.lead).has(sp.I)
+    )

@@ -154,12 +154,12 @@ def _gain_exponent(Q, param, other):
     return 0 if e is None else e
 
 
-def symbolic_stable_set(P, z, param, consts, scaling=None):
+def symbolic_stable_set(P, z, param, consts):
     """Closed-form stable set of ``param`` for a polynomial holding exp(c m), m symbolic.
 
-    ``scaling(poly, z, param, others)`` is the monomial finder of
-    :func:`~derivations.stable_interval`.  Raises ``ValueError`` naming the
-    condition that could not be solved.
+    Other symbols may enter only through ``param`` times a power of each
+    (:func:`_gain_exponent`).  Raises ``ValueError`` naming the condition
+    that could not be solved.
     """
     gen, u, subs, exp_u, back = _exponential_variable(consts)
     numeric = {g: v for g, v in consts.values.items() if g != gen}

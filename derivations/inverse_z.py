@@ -32,10 +32,11 @@ import sympy as sp
 
 from . import _checks
 from ._constants import abstract_constants
-from ._fraction import split_fraction
+from ._fraction import has_complex_coefficients, split_fraction
 from ._laurent import local_coefficients
 from ._poles import FORMS
 from ._regimes import by_pole_structure
+from ._root_values import real_imag_at, value_at
 from .errors import InvalidArgumentError
 
 __all__ = ["inverse_z", "tidy"]
@@ -66,21 +67,6 @@ def tidy(expr: sp.Expr) -> sp.Expr:
     if expr.has(sp.Pow):
         expr = sp.radsimp(expr)
     return sp.factor(expr) if expr.free_symbols else expr
-
-
-def _value_at(poly: sp.Poly, root: sp.Expr) -> sp.Expr:
-    """``poly(root)`` for a polynomial in P (the reduced coefficient)."""
-    return sp.Add(*(c * root**i for (i,), c in poly.terms()))
-
-
-def _real_imag_at(poly: sp.Poly, u: sp.Expr, v: sp.Expr) -> tuple[sp.Expr, sp.Expr]:
-    """Real and imaginary parts of ``poly(u + i v)`` for real u, v."""
-    re_sum, im_sum = [], []
-    for (i,), c in poly.terms():
-        for j in range(i + 1):  # binomial expansion of (u + i v)^i
-            term = c * sp.binomial(i, j) * u ** (i - j) * v**j * (-1) ** (j // 2)
-            (re_sum if j % 2 == 0 else im_sum).append(term)
-    return sp.Add(*re_sum), sp.Add(*im_sum)
 
 
 def _geometric(a: sp.Expr, root: sp.Expr, j: int, k: sp.Symbol) -> sp.Expr:
@@ -118,12 +104,12 @@ def _sequence(fraction, roots, k, consts) -> sp.Expr:
         )
         for root in how.real + how.complex:
             for j, c in enumerate(coeffs, start=1):
-                terms.append(_geometric(tidy(_value_at(c, root)), root, j, k))
+                terms.append(_geometric(tidy(value_at(c, root)), root, j, k))
         for u, v in how.pairs:
             rho = sp.sqrt(u**2 + v**2)
             phi = _angle(u, v, consts)
             for j, c in enumerate(coeffs, start=1):
-                re_a, im_a = (tidy(x) for x in _real_imag_at(c, u, v))
+                re_a, im_a = (tidy(x) for x in real_imag_at(c, u, v))
                 shift = k - j + 1
                 terms.append(
                     2
@@ -132,14 +118,6 @@ def _sequence(fraction, roots, k, consts) -> sp.Expr:
                     * (re_a * sp.cos(phi * shift) - im_a * sp.sin(phi * shift))
                 )
     return sp.Add(*terms)
-
-
-def has_complex_coefficients(fraction) -> bool:
-    """True if a coefficient is not real (holds I, or a constant that is not real)."""
-    polys = [fraction.numerator] + [f for f, _ in fraction.factors]
-    return any(p.domain.is_ZZ_I or p.domain.is_QQ_I or p.has(sp.I) for p in polys) or bool(
-        sp.sympify(fraction.lead).has(sp.I)
-    )
 
 
 def inverse_z(F, z, k, form="auto"):
@@ -163,7 +141,7 @@ def inverse_z(F, z, k, form="auto"):
         with symbolic or transcendental coefficients); ``"roots"`` as a sum
         over the roots of every factor of degree >= 2 (``RootSum``, no
         solving, any degree); ``"auto"``: explicit for factors of degree
-        <= 2 and numeric rational factors up to degree 4, summed otherwise.
+        <= 2 and numeric rational factors up to degree 3, summed otherwise.
 
     Returns
     -------

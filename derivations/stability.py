@@ -477,7 +477,7 @@ def stable_interval(poly, z, param):
         )
     if any(v.free_symbols for v in consts.values.values()):
         # a symbolic time constant: e^(-T/tau) in the coefficients
-        return symbolic_stable_set(P, z, param, consts, _scaling)
+        return symbolic_stable_set(P, z, param, consts)
     others = sorted(P.free_symbols - {z, param} - consts.symbols, key=str)
     x = sp.Dummy("x", real=True)
     if param not in P.free_symbols:

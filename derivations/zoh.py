@@ -23,11 +23,11 @@ import sympy as sp
 from . import _checks
 from ._checks import shorten
 from ._constants import abstract_constants
-from ._fraction import split_fraction
+from ._fraction import has_complex_coefficients, split_fraction
 from ._laurent import local_coefficients
 from ._regimes import by_pole_structure
+from ._root_values import real_imag_at, value_at
 from .errors import InvalidArgumentError, NotExactError
-from .inverse_z import _real_imag_at, _value_at, has_complex_coefficients
 
 __all__ = ["zoh_discretize"]
 
@@ -127,12 +127,12 @@ def _zoh_strictly_proper(fraction, roots, z, T, consts):
             fraction.numerator, fraction.lead, fraction.factors, index, P, field
         )
         for root in how.real + how.complex:
-            a = [consts.abstract(sp.expand(_value_at(c, root))) for c in coeffs]
+            a = [consts.abstract(sp.expand(value_at(c, root))) for c in coeffs]
             items.append((a, consts.abstract(sp.exp(consts.restore(root) * T)), m, None))
         for u, v in how.pairs:
             a = [
                 consts.abstract(sp.expand(re)) + sp.I * consts.abstract(sp.expand(im))
-                for re, im in (_real_imag_at(c, u, v) for c in coeffs)
+                for re, im in (real_imag_at(c, u, v) for c in coeffs)
             ]
             u0, v0 = consts.restore(u), consts.restore(v)
             E = consts.abstract(sp.exp(u0 * T))
