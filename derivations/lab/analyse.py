@@ -2,10 +2,14 @@
 
 Usage::
 
-    python -m derivations.lab.analyse                 # the six bundled runs
-    python -m derivations.lab.analyse my_run.csv      # your own run (+ my_run.json)
-    python -m derivations.lab.analyse my_run.csv --gain 1.5 --period 0.1 --reference 60
-    python -m derivations.lab.analyse 実験1.csv --units time=ms,angle=deg
+    servo-z-analyse                                   # the six bundled runs
+    servo-z-analyse my_run.csv                        # your own run (+ my_run.json)
+    servo-z-analyse my_run.csv --gain 1.5 --period 0.1 --reference 60
+    servo-z-analyse 実験1.csv --units time=ms,angle=deg
+    servo-z-analyse --batch runs/ --format csv > summary.csv
+    servo-z-analyse my_run.csv --format json --quiet --no-figures
+
+(or ``python -m derivations.lab.analyse ...``.)
 
 A run is a CSV (``time,voltage,angle[,target]``, or Japanese
 ``時間,入力電圧,出力角度``, units optionally in brackets) with a JSON sidecar
@@ -18,13 +22,69 @@ Every identified number is checked (:mod:`derivations.lab.quality`); a
 failed check is a warning on stderr naming the likely cause (``--strict``
 makes it an error).  Figures go to ``--out`` (default ``build/analysis``),
 one PNG per run, written only when everything succeeded.  Progress is shown
-on stderr for long runs.  Exit status: 0 on success, 2 for bad input (one
-line ``error: ...`` naming the file, line, field or option).
+on stderr for long runs (``--quiet`` silences it; warnings and errors are
+still shown).  Exit status: 0 on success, 2 for bad input (one line
+``error: ...`` naming the file, line, field or option; nothing is written),
+1 for a batch in which some runs failed (their rows say why).
 
-Everything printed, and the figures' words, are in Japanese with ``--lang ja``
-or when the locale is Japanese (the first of ``LC_ALL``, ``LC_MESSAGES``,
-``LANG`` that is set starts with ``ja``); ``--lang en`` insists on English.
-The translations are in ``derivations/lab/locale/ja.po``
+What cannot mislead: a time column that does not start at 0 is shifted to
+start at 0 and the output says so (``time_offset_s``); two runs with the
+same samples (a copied file under another name: the same content hash) are
+refused, as they would shrink the uncertainties; samples beyond any
+physical range (``1e308``) are refused naming the line; every name printed
+(files, columns, metadata) has its control characters escaped (``\\x1b``),
+and a message is at most :data:`~derivations.lab._safe.MAX_MESSAGE`
+characters (``… N more characters``).
+
+Output formats (``--format``)
+-----------------------------
+``text`` (the default) is the report for people.  ``json`` and ``csv`` are
+for scripts; their keys do not depend on the language (the texts in them --
+errors, methods, warnings -- do).  ``json`` prints one object::
+
+    {"schema": "servo-z-analyse/1",        # changes only with the schema
+     "version": "0.4.0",                   # derivations.__version__
+     "language": "en",
+     "model": {                            # null when identification failed
+        "parameters": {                    # the keys of PARAMETERS below
+           "motor_rate": {"value": 59.2, "stderr": 0.041,
+                          "unit": "deg/(s V)", "method": "...", "prior": false},
+           ...},
+        "loop_gain_per_gain_1_per_s": 1.663,        # g K_c K_m / g
+        "stable_gain_bound_times_period_s": 0.6015},  # stable for g < this / T
+     "runs": [{...one row, the keys of RUN_FIELDS...}],
+     "warnings": ["..."],                  # failed quality checks
+     "notes": ["..."]}                     # e.g. a shifted time column
+
+A run's row (:data:`RUN_FIELDS`; the columns of ``csv``, in this order):
+``run``, ``file``, ``status`` (``ok`` or ``error``), ``error`` (the message,
+or null / empty), ``gain``, ``period_s``, ``reference_deg``,
+``log_interval_s``, ``time_offset_s`` (what was subtracted from the time
+column), ``rows``, ``rise_time_s``, ``settling_time_s`` (null / empty when
+it did not rise or settle), ``overshoot_percent``,
+``steady_state_error_deg``, ``rms_error_deg`` (of the identified model),
+``stable_gain_bound`` (at this period) and ``figure`` (its path, or null).
+Numbers are numbers (in ``csv``: ``repr`` of the float), units are in the
+key names.
+
+Batch mode
+----------
+``--batch FOLDER`` analyses every ``*.csv`` in the folder (not its
+subfolders, in name order) and prints one summary: one row per file.  A
+file that fails to load -- or is a copy of another -- gets a row with
+``status`` ``error`` and its message, and the others are analysed together
+(exit status 1); if no file loads, or the model cannot be identified from
+those that do, it is an error as usual (exit status 2, nothing printed).
+
+Language
+--------
+Everything printed, and the figures' words, are in Japanese with ``--lang
+ja``, in English with ``--lang en``; without ``--lang`` the language is the
+first supported one of ``LANGUAGE`` (colon-separated), then Japanese if the
+first of ``LC_ALL``, ``LC_MESSAGES``, ``LANG`` that is set starts with
+``ja`` (English if it is set to anything else), then the system locale's
+(:func:`derivations.lab.messages.language_from_environment`).  The
+translations are in ``derivations/lab/locale/ja.po``
 (:mod:`derivations.lab.messages`).
 """
 
@@ -32,7 +92,9 @@ from __future__ import annotations
 
 import argparse
 import contextlib
+import csv
 import io
+import json
 import math
 import os
 import re
@@ -45,13 +107,14 @@ from pathlib import Path
 
 import numpy as np
 
-from ..metrics import format_time, step_metrics
+from ..metrics import Verdict, format_time, step_metrics
+from ._safe import MAX_MESSAGE, clip, printable
 from .identification import IdentificationError, QualityWarning, identify
 from .messages import LANGUAGES, Messages, display_width, language_from_environment, pad
 from .runs import CLI_FLAGS, UNITS, RunFormatError, bundled_runs, load_run
 from .servo_model import simulate_run
 
-__all__ = ["main"]
+__all__ = ["main", "SCHEMA", "FORMATS", "RUN_FIELDS", "PARAMETER_UNITS"]
 
 PROG = "servo-z-analyse"
 
@@ -65,6 +128,42 @@ PARAMETERS = [
     ("voltage_step", "voltage resolution [V]"),
     ("angle_step", "angle quantum q [deg]"),
 ]
+
+#: The units of each parameter, as in the JSON output.
+PARAMETER_UNITS = {
+    "delay": "samples",
+    "volts_per_degree": "V/deg",
+    "motor_rate": "deg/(s V)",
+    "motor_rate_one_step": "deg/(s V)",
+    "u_min": "V",
+    "u_max": "V",
+    "voltage_step": "V",
+    "angle_step": "deg",
+}
+#: The name of the JSON schema (changes only when the schema does).
+SCHEMA = "servo-z-analyse/1"
+#: The output formats of ``--format``.
+FORMATS = ("text", "csv", "json")
+#: The keys of a run's row in the JSON output, and the columns of the CSV output, in order.
+RUN_FIELDS = (
+    "run",
+    "file",
+    "status",
+    "error",
+    "gain",
+    "period_s",
+    "reference_deg",
+    "log_interval_s",
+    "time_offset_s",
+    "rows",
+    "rise_time_s",
+    "settling_time_s",
+    "overshoot_percent",
+    "steady_state_error_deg",
+    "rms_error_deg",
+    "stable_gain_bound",
+    "figure",
+)
 
 #: Above this many rows in all (or this many bytes of files) progress is shown.
 PROGRESS_ROWS = 50_000
@@ -80,9 +179,10 @@ class _Parser(argparse.ArgumentParser):
 
     def error(self, message):
         tr = self.messages
+        message = clip(message, MAX_MESSAGE)
         m = re.fullmatch(r"argument (\S+): (.*)", message, re.S)
         text = tr.fill("argument {1}: {2}", m[1], tr.message(m[2])) if m else tr.message(message)
-        self.exit(2, tr.fill("error: {1} (see --help)", text) + "\n")
+        self.exit(2, _safe_line(tr.fill("error: {1} (see --help)", text), tr) + "\n")
 
 
 def _number(kind: str):
@@ -128,6 +228,7 @@ def _parser(tr: Messages | None = None) -> argparse.ArgumentParser:
     p = _Parser(
         prog=PROG,
         description=h(__doc__.split("\n\n")[0]),
+        epilog=_epilog(tr),
         add_help=False,
         formatter_class=formatter,
     )
@@ -135,6 +236,12 @@ def _parser(tr: Messages | None = None) -> argparse.ArgumentParser:
     p._positionals.title = h("positional arguments")
     p._optionals.title = h("options")
     p.add_argument("-h", "--help", action="help", help=h("show this help message and exit"))
+    p.add_argument(
+        "--version",
+        action="version",
+        version=f"{PROG} {_version()}",
+        help=h("show the version of servo-z and exit"),
+    )
     p.add_argument(
         "files", nargs="*", type=Path, help=h("run CSV files (default: the bundled runs)")
     )
@@ -155,6 +262,21 @@ def _parser(tr: Messages | None = None) -> argparse.ArgumentParser:
         action="append",
         help=h("units of the columns, e.g. time=ms,voltage=mV,angle=rad (overrides the sidecar)"),
     )
+    p.add_argument(
+        "--batch",
+        type=Path,
+        metavar="FOLDER",
+        help=h("analyse every *.csv in FOLDER and print one summary row per file"),
+    )
+    p.add_argument(
+        "--format",
+        choices=FORMATS,
+        default="text",
+        help=h("output format: a report (text), or for scripts csv or json (default: text)"),
+    )
+    p.add_argument(
+        "-q", "--quiet", action="store_true", help=h("no progress messages (warnings still show)")
+    )
     p.add_argument("--no-figures", action="store_true", help=h("print only"))
     p.add_argument(
         "--strict", action="store_true", help=h("treat a failed quality check as an error")
@@ -163,9 +285,37 @@ def _parser(tr: Messages | None = None) -> argparse.ArgumentParser:
         "--lang",
         choices=LANGUAGES,
         default=tr.language,
-        help=h("language of the output (default: from LC_ALL, LC_MESSAGES or LANG)"),
+        help=h(
+            "language of the output (default: from LANGUAGE, LC_ALL, LC_MESSAGES, LANG "
+            "or the system locale)"
+        ),
     )
     return p
+
+
+#: The examples of ``--help``: the command and what it does (translated).
+EXAMPLES = (
+    ("", "the six bundled runs"),
+    (" run1.csv run2.csv --out figures", "your runs, each with its .json sidecar"),
+    (" 実験1.csv --gain 1.5 --period 0.1 --reference 60", "the metadata given as options"),
+    (" --batch runs --format csv > summary.csv", "one summary row per run of a folder"),
+    (" run1.csv --format json --quiet --no-figures", "the results for a script"),
+)
+
+
+def _epilog(tr: Messages) -> str:
+    """The examples of ``--help``, one per line, in the language of ``tr``."""
+    lines = [tr.text("examples:")]
+    for command, what in EXAMPLES:
+        lines += ["  " + PROG + command, "      " + tr.text(what)]
+    return "\n".join(lines)
+
+
+def _version() -> str:
+    """The package version (``derivations.__version__``, from the installed metadata)."""
+    import derivations  # noqa: PLC0415
+
+    return derivations.__version__
 
 
 class _Formatter(argparse.HelpFormatter):
@@ -194,6 +344,8 @@ class _Formatter(argparse.HelpFormatter):
         return lines + [line.rstrip()] if line.strip() else lines
 
     def _fill_text(self, text, width, indent):
+        if "\n" in text:  # the examples: one per line, as written
+            return "\n".join(indent + line for line in text.splitlines())
         if display_width(text) == len(text):
             return super()._fill_text(text, width, indent)
         return "\n".join(indent + line for line in self._split_lines(text, width - len(indent)))
@@ -231,21 +383,35 @@ def _metadata(args) -> dict | None:
 class _Progress:
     """Stage messages on stderr, for long inputs or once two seconds have passed."""
 
-    def __init__(self, enabled: bool, tr: Messages):
+    def __init__(self, enabled: bool, tr: Messages, quiet: bool = False):
         self.enabled = enabled
         self.tr = tr
+        self.quiet = quiet
         self.start = time.perf_counter()
+
+    def _showing(self) -> bool:
+        return not self.quiet and (self.enabled or time.perf_counter() - self.start > 2.0)
 
     def __call__(self, text: str) -> None:
         """Show ``text`` (already in the output language)."""
-        elapsed = time.perf_counter() - self.start
-        if self.enabled or elapsed > 2.0:
-            print(f"{PROG}: [{elapsed:5.1f} s] {text}...", file=sys.stderr, flush=True)
+        if self._showing():
+            elapsed = time.perf_counter() - self.start
+            _say(f"{PROG}: [{elapsed:5.1f} s] {text}...", self.tr)
 
     def message(self, text: str) -> None:
         """Show a stage named by another module (translated)."""
-        if self.enabled or time.perf_counter() - self.start > 2.0:
+        if self._showing():
             self(self.tr.message(text))
+
+
+def _safe_line(text: str, tr: Messages) -> str:
+    """``text`` fit for a terminal: control characters escaped, at most MAX_MESSAGE characters."""
+    return printable(clip(text, MAX_MESSAGE, tr.text("… {1} more characters")))
+
+
+def _say(text: str, tr: Messages) -> None:
+    """Print one line on stderr (progress, a warning or an error), made safe."""
+    print(_safe_line(text, tr), file=sys.stderr, flush=True)
 
 
 def _check_out(out: Path) -> None:
@@ -263,8 +429,8 @@ def _check_out(out: Path) -> None:
         raise RunFormatError(f"--out {out}: cannot write into {parent} (permission denied)")
 
 
-def _distinct_names(runs, files) -> list:
-    """Runs with distinct names: a repeated stem takes its folder's name as a prefix."""
+def _given_once(files) -> None:
+    """Refuse a file given twice (by one path or two)."""
     seen: dict = {}
     for i, f in enumerate(files):
         key = _identity(f)
@@ -273,6 +439,11 @@ def _distinct_names(runs, files) -> list:
                 f"{f}: given twice (arguments {seen[key] + 1} and {i + 1}); each run counts once"
             )
         seen[key] = i
+
+
+def _distinct_names(runs, files) -> list:
+    """Runs with distinct names: a repeated stem takes its folder's name as a prefix."""
+    _given_once(files)
     stems = [r.name for r in runs]
     out, used = [], set()
     for run, f in zip(runs, files):
@@ -321,7 +492,9 @@ def _png(run, sim, tr: Messages | None = None) -> bytes:
     from ..presentation.figures import run_figure, style  # noqa: PLC0415  (matplotlib only when drawing)
 
     run, sim = _thin(run, sim)
-    fig = run_figure(run, sim)
+    english = tr is None or not tr.japanese  # the figure's own title is Japanese (the catalog's)
+    title = f"gain g = {run.gain:.1f}, sampling period T = {run.period:g} s" if english else None
+    fig = run_figure(run, sim, title=title)
     buffer = io.BytesIO()
     with style(), tr.figure(fig) if tr else contextlib.nullcontext():
         fig.savefig(buffer, format="png", dpi=150, metadata={"Software": None})
@@ -434,23 +607,218 @@ def _report(runs, ident, figures: dict, tr: Messages | None = None) -> list[str]
     return lines
 
 
-def _analyse(args, tr: Messages | None = None) -> int:
-    tr = tr or Messages("en")
-    files = list(args.files)
-    tr.remember(*files, *(f.with_suffix(".json") for f in files if f.name))
-    tr.remember(args.out, *(p for p in args.out.parents if str(p) not in (".", "/")))
-    sizes = sum(f.stat().st_size for f in files if f.is_file())
-    say = _Progress(sizes > PROGRESS_BYTES, tr)
-    if not args.no_figures:
-        _check_out(args.out)
-    if files:
-        meta = _metadata(args)
-        runs = []
-        for f in files:
-            say(tr.fill("reading {1}", f))
+def _duplicate_of(runs: list, files: list) -> dict:
+    """Index -> (index of the earlier run with the same samples) for every copy among ``runs``."""
+    seen: dict = {}
+    copies = {}
+    for i, run in enumerate(runs):
+        if run is None:
+            continue
+        key = run.fingerprint
+        if key in seen:
+            copies[i] = seen[key]
+        else:
+            seen[key] = i
+    return copies
+
+
+def _copy_message(files: list, i: int, j: int) -> str:
+    return (
+        f"{files[i]}: the same samples as {files[j]} (the same content): a copy of one run "
+        "under another name would count it twice; give each run once"
+    )
+
+
+def _batch_files(folder: Path) -> list[Path]:
+    """The run files of a ``--batch`` folder, in name order."""
+    if not folder.is_dir():
+        if folder.exists():
+            raise RunFormatError(f"--batch {folder}: is not a folder")
+        raise RunFormatError(f"--batch {folder}: no such folder")
+    files = sorted(
+        (f for f in folder.iterdir() if f.suffix.lower() == ".csv" and f.is_file()),
+        key=lambda f: f.name,
+    )
+    if not files:
+        raise RunFormatError(f"--batch {folder}: no run files (*.csv) in the folder")
+    return files
+
+
+def _load_all(args, files: list, tr: Messages, say) -> tuple[list, dict]:
+    """The runs of ``files`` (None where loading failed) and the messages of the failures.
+
+    Outside a batch the first failure raises; in a batch it becomes the file's row.
+    """
+    _given_once(files)
+    meta = _metadata(args)
+    runs: list = []
+    failed: dict = {}
+    for i, f in enumerate(files):
+        say(tr.fill("reading {1}", f))
+        try:
             runs.append(load_run(f, meta, names=CLI_FLAGS))
             tr.remember_runs(runs[-1].name)
-        runs = _distinct_names(runs, files)
+        except (RunFormatError, OSError, ValueError) as exc:
+            if not args.batch:
+                raise
+            runs.append(None)
+            failed[i] = _english_text(exc)
+    for i, j in _duplicate_of(runs, files).items():
+        if not args.batch:
+            raise RunFormatError(_copy_message(files, i, j))
+        runs[i] = None
+        failed[i] = _copy_message(files, i, j)
+    loaded = [(r, f) for r, f in zip(runs, files) if r is not None]
+    if not loaded:
+        raise RunFormatError(
+            f"--batch {args.batch}: none of its {len(files)} run file(s) could be read; "
+            + next(iter(failed.values()))
+        )
+    named = iter(_distinct_names([r for r, _ in loaded], [f for _, f in loaded]))
+    return [next(named) if r is not None else None for r in runs], failed
+
+
+def _value(x) -> float | None:
+    """A metric as a number, or None for a verdict (did not settle, did not rise)."""
+    return None if isinstance(x, Verdict) else float(x)
+
+
+def _row(run, f, ident, figures: dict, error: str | None = None) -> dict:
+    """A run's row of the JSON and CSV outputs (the keys of RUN_FIELDS)."""
+    row = dict.fromkeys(RUN_FIELDS)
+    row.update(file=str(f) if f is not None else None, status="error" if error else "ok")
+    row["error"] = error
+    if run is None:
+        row["run"] = Path(f).stem if f is not None else None
+        return row
+    m = step_metrics(run.time, run.angle, run.reference, 0.05)
+    row.update(
+        run=run.name,
+        gain=run.gain,
+        period_s=run.period,
+        reference_deg=run.reference,
+        log_interval_s=run.log_interval,
+        time_offset_s=run.time_offset,
+        rows=len(run.time),
+        rise_time_s=_value(m.rise_time),
+        settling_time_s=_value(m.settling_time),
+        overshoot_percent=float(m.overshoot_percent),
+        steady_state_error_deg=_value(m.steady_state_error),
+        rms_error_deg=float(ident.rms[run.name]),
+        stable_gain_bound=float(ident.model.stable_gain_bound(run.period)),
+        figure=str(figures[run.name]) if run.name in figures else None,
+    )
+    return row
+
+
+def _model(ident, tr: Messages) -> dict:
+    """The identified model for the JSON output."""
+    parameters = {
+        key: {
+            "value": float(ident.estimates[key].value),
+            "stderr": float(ident.estimates[key].stderr),
+            "unit": PARAMETER_UNITS[key],
+            "method": printable(tr.message(ident.estimates[key].method)),
+            "prior": ident.estimates[key].method.startswith("prior"),
+        }
+        for key, _ in PARAMETERS
+        if key in ident.estimates
+    }
+    return {
+        "parameters": parameters,
+        "loop_gain_per_gain_1_per_s": float(ident.model.loop_gain(1.0)),
+        "stable_gain_bound_times_period_s": float(ident.model.stable_gain_bound(1.0)),
+    }
+
+
+def _finite(x):
+    """JSON has no inf or nan: they are written as null."""
+    return x if not isinstance(x, float) or math.isfinite(x) else None
+
+
+def _json(rows: list, ident, notes: list, tr: Messages) -> str:
+    document = {
+        "schema": SCHEMA,
+        "version": _version(),
+        "language": tr.language,
+        "model": _model(ident, tr),
+        "runs": [{k: _finite(_clean(v)) for k, v in row.items()} for row in rows],
+        "warnings": [printable(tr.message(w)) for w in ident.warnings],
+        "notes": [printable(n) for n in notes],
+    }
+    for p in document["model"]["parameters"].values():
+        p["stderr"] = _finite(p["stderr"])
+    return json.dumps(document, ensure_ascii=False, indent=2)
+
+
+def _clean(value):
+    return printable(value) if isinstance(value, str) else value
+
+
+def _csv(rows: list) -> str:
+    buffer = io.StringIO()
+    writer = csv.writer(buffer, lineterminator="\n")
+    writer.writerow(RUN_FIELDS)
+    for row in rows:
+        writer.writerow(
+            ["" if row[k] is None else repr(row[k]) if isinstance(row[k], float) else
+             _clean(row[k]) for k in RUN_FIELDS]
+        )  # fmt: skip
+    return buffer.getvalue().rstrip("\n")
+
+
+def _notes(runs, tr: Messages) -> list[str]:
+    """What the output must say about how the runs were read (a shifted time column)."""
+    return [
+        tr.fill(
+            "run {1}: the time column starts at {2} s; it was shifted to start at 0 "
+            "(the step is at the first row)",
+            run.name,
+            f"{run.time_offset:g}",
+        )
+        for run in runs
+        if run.time_offset != 0
+    ]
+
+
+def _english_text(exc: BaseException) -> str:
+    """The message of an exception, in English."""
+    if isinstance(exc, OSError) and not isinstance(exc, FileNotFoundError) and exc.strerror:
+        return (f"{exc.filename}: " if exc.filename else "") + exc.strerror
+    return str(exc)
+
+
+def _error_text(exc: BaseException | str, tr: Messages) -> str:
+    """The message of an exception, translated (an overlong one is clipped, in English)."""
+    if isinstance(exc, OSError) and not isinstance(exc, FileNotFoundError) and exc.strerror:
+        where = f"{exc.filename}: " if exc.filename else ""
+        return where + tr.text(exc.strerror)
+    text = str(exc)
+    if len(text) > MAX_MESSAGE:
+        return clip(text, MAX_MESSAGE, tr.text("… {1} more characters"))
+    return tr.message(text)
+
+
+def _analyse(args, tr: Messages | None = None) -> int:
+    tr = tr or Messages("en")
+    if args.batch is not None and args.files:
+        raise RunFormatError(
+            "--batch takes a folder of runs: give either --batch and a folder, or run files, "
+            "not both"
+        )
+    tr.remember(args.out, *(p for p in args.out.parents if str(p) not in (".", "/")))
+    if args.batch is not None:
+        tr.remember(args.batch)
+    files = _batch_files(args.batch) if args.batch is not None else list(args.files)
+    tr.remember(*files, *(f.with_suffix(".json") for f in files if f.name))
+    sizes = sum(f.stat().st_size for f in files if f.is_file())
+    say = _Progress(sizes > PROGRESS_BYTES, tr, args.quiet)
+    if not args.no_figures:
+        _check_out(args.out)
+    failed: dict = {}
+    if files:
+        slots, failed = _load_all(args, files, tr, say)
+        runs = [r for r in slots if r is not None]
     else:
         if args.units or any(
             v is not None for v in (args.gain, args.period, args.reference, args.log_interval)
@@ -460,6 +828,7 @@ def _analyse(args, tr: Messages | None = None) -> int:
                 "give the files (without files the bundled runs are analysed as they are)"
             )
         runs = bundled_runs()
+        slots = runs
     tr.remember_runs(*(r.name for r in runs))
     say.enabled = say.enabled or sum(len(r.time) for r in runs) > PROGRESS_ROWS
     with warnings.catch_warnings():
@@ -471,11 +840,14 @@ def _analyse(args, tr: Messages | None = None) -> int:
         else:
             ident = identify(runs, progress=say.message)
     for text in ident.warnings:
-        print(tr.fill("{1}: warning: {2}", PROG, tr.message(text)), file=sys.stderr)
+        _say(tr.fill("{1}: warning: {2}", PROG, tr.message(text)), tr)
     if args.strict and ident.warnings:
         raise IdentificationError(
             f"{len(ident.warnings)} quality check(s) failed (--strict): {ident.warnings[0]}"
         )
+    failed = {i: _error_text(text, tr) for i, text in failed.items()}  # in the output language
+    for i in failed:
+        _say(tr.fill("{1}: warning: {2}", PROG, failed[i]), tr)
     pngs, figures = {}, {}
     if not args.no_figures:
         for run in runs:
@@ -483,10 +855,24 @@ def _analyse(args, tr: Messages | None = None) -> int:
             path = args.out / f"{run.name}.png"
             pngs[path] = _png(run, simulate_run(ident.model, run), tr)
             figures[run.name] = path
-    lines = _report(runs, ident, figures, tr)
+    notes = _notes(runs, tr)
+    if args.format == "text":
+        lines = _report(runs, ident, figures, tr)
+        lines += [tr.fill("note: {1}", n) for n in notes]
+        if failed:
+            lines.append("")
+            lines += [tr.fill("not analysed: {1}", failed[i]) for i in sorted(failed)]
+        output = "\n".join(printable(line) for line in lines)
+    else:
+        sources = files or [r.path for r in runs]
+        rows = [
+            _row(run, f, ident, figures, failed.get(i))
+            for i, (run, f) in enumerate(zip(slots, sources))
+        ]
+        output = _json(rows, ident, notes, tr) if args.format == "json" else _csv(rows)
     _write_all(pngs)
-    print("\n".join(lines))
-    return 0
+    print(output)
+    return 1 if failed else 0
 
 
 def _can_print_japanese() -> None:
@@ -514,17 +900,12 @@ def main(argv=None) -> int:
     error = "error: {1}"
     try:
         return _analyse(args, tr)
-    except (RunFormatError, IdentificationError, FileNotFoundError, ValueError, TypeError) as exc:
-        print(tr.fill(error, tr.message(str(exc))), file=sys.stderr)
-    except OSError as exc:
-        where = f"{exc.filename}: " if exc.filename else ""
-        what = tr.text(exc.strerror) if exc.strerror else tr.message(str(exc))
-        print(tr.fill(error, where + what), file=sys.stderr)
+    except (RunFormatError, IdentificationError, OSError, ValueError, TypeError) as exc:
+        _say(tr.fill(error, _error_text(exc, tr)), tr)
     except MemoryError:
-        text = tr.text("out of memory (the runs are too long for this machine)")
-        print(tr.fill(error, text), file=sys.stderr)
+        _say(tr.fill(error, tr.text("out of memory (the runs are too long for this machine)")), tr)
     except KeyboardInterrupt:
-        print(tr.fill(error, tr.text("interrupted; nothing was written")), file=sys.stderr)
+        _say(tr.fill(error, tr.text("interrupted; nothing was written")), tr)
         return 130
     return 2
 

@@ -448,6 +448,7 @@ def _check_runs(runs) -> list:
     if not runs:
         raise InvalidArgumentError("identify() needs at least one run")
     names: dict = {}
+    prints: dict = {}  # fingerprint -> position: identical data under two names
     for i, run in enumerate(runs):
         if not isinstance(run, Run):
             raise InvalidTypeError(
@@ -463,6 +464,13 @@ def _check_runs(runs) -> list:
                 raise InvalidArgumentError(
                     f"run {run.name!r} is given twice (positions {j} and {i}); each run counts once"
                 )
+        if run.fingerprint in prints:
+            j = prints[run.fingerprint]
+            raise InvalidArgumentError(
+                f"run {run.name!r} has the same samples as run {runs[j].name!r} (positions {j} "
+                f"and {i}): one measurement under two names counts once"
+            )
+        prints[run.fingerprint] = i
         if run.name in names:
             raise InvalidArgumentError(
                 f"two runs are named {run.name!r} (positions {names[run.name]} and {i}); "

@@ -25,8 +25,12 @@ A text without a translation prints in English: the analyser never fails
 for a missing entry.  With :data:`STRICT` set (the tests do) a missing entry
 raises :class:`~derivations.i18n.catalog.MissingTranslation` instead.
 
-The language (:func:`language_from_environment`) is Japanese when the first
-of ``LC_ALL``, ``LC_MESSAGES`` and ``LANG`` that is set starts with ``ja``.
+The language (:func:`language_from_environment`) comes, as gettext does it,
+from ``LANGUAGE`` (a colon-separated list: the first supported language
+wins), then from the first of ``LC_ALL``, ``LC_MESSAGES`` and ``LANG`` that
+is set (Japanese if it starts with ``ja``), then from the system's locale
+(:func:`system_language`: :func:`locale.getlocale`, and on Windows the
+user's interface language).
 
 Examples
 --------
@@ -34,6 +38,10 @@ Examples
 ('ja', 'en')
 >>> language_from_environment({"LC_ALL": "C", "LANG": "ja_JP.UTF-8"})
 'en'
+>>> language_from_environment({"LANGUAGE": "fr:ja:en", "LANG": "C"})
+'ja'
+>>> language_from_environment({}, system="ja_JP")
+'ja'
 >>> ja = Messages("ja")
 >>> ja.text("did not settle")
 '整定せず'
@@ -45,8 +53,10 @@ Examples
 
 from __future__ import annotations
 
+import locale
 import os
 import re
+import sys
 import unicodedata
 from contextlib import contextmanager
 from functools import lru_cache
@@ -55,6 +65,7 @@ from pathlib import Path
 
 from ..errors import InvalidArgumentError
 from ..i18n.catalog import (
+    JAPANESE,
     Catalog,
     MissingTranslation,
     fill,
@@ -73,6 +84,7 @@ __all__ = [
     "catalog",
     "catalog_path",
     "language_from_environment",
+    "system_language",
     "display_width",
     "pad",
 ]
@@ -84,14 +96,80 @@ ENVIRONMENT = ("LC_ALL", "LC_MESSAGES", "LANG")
 STRICT = False
 
 
-def language_from_environment(environ=None) -> str:
-    """``"ja"`` if the first of LC_ALL, LC_MESSAGES, LANG that is set starts with ``ja``."""
-    environ = os.environ if environ is None else environ
+def _language_of(name: str) -> str | None:
+    """``"ja"`` for ``ja_JP.UTF-8``, ``"en"`` for ``en_GB``, ``C`` or ``POSIX``; else None."""
+    code = name.strip().lower()
+    if code.startswith("ja"):
+        return "ja"
+    if code.startswith("en") or code.split(".")[0] in ("c", "posix"):
+        return "en"
+    return None
+
+
+def language_from_environment(environ=None, system: str | None = None) -> str:
+    """The output language the environment asks for: ``"ja"`` or ``"en"``.
+
+    Parameters
+    ----------
+    environ : mapping, optional
+        The environment (default :data:`os.environ`).
+    system : str, optional
+        The system's locale name, used when no variable is set; by default
+        :func:`system_language` when ``environ`` is :data:`os.environ`, and
+        none (English) for a mapping given.
+
+    Returns
+    -------
+    str
+        The first supported language of ``LANGUAGE`` (``"fr:ja:en"`` gives
+        ``"ja"``); else ``"ja"`` if the first of ``LC_ALL``, ``LC_MESSAGES``,
+        ``LANG`` that is set starts with ``ja``, ``"en"`` if one is set to
+        anything else; else the system locale's language; else ``"en"``.
+    """
+    if environ is None:
+        environ = os.environ
+        if system is None:
+            system = system_language()
+    for item in environ.get("LANGUAGE", "").split(":"):
+        if item and _language_of(item) in LANGUAGES:
+            return _language_of(item)
     for name in ENVIRONMENT:
         value = environ.get(name, "")
         if value:
             return "ja" if value.lower().startswith("ja") else "en"
-    return "en"
+    return _language_of(system or "") or "en"
+
+
+#: Windows language identifiers whose primary language is Japanese (LANG_JAPANESE).
+_WINDOWS_JAPANESE = 0x11
+
+
+def system_language() -> str:
+    """The system locale's name (``"ja_JP"``, ``"en_US"``...), or ``""`` if it has none.
+
+    :func:`locale.getlocale` first; on Windows, where that may say nothing,
+    the user's interface language (``GetUserDefaultUILanguage``) and then
+    ``locale.getdefaultlocale``.
+    """
+    try:
+        name = locale.getlocale()[0] or ""
+    except (ValueError, TypeError):
+        name = ""
+    if name or sys.platform != "win32":
+        return name
+    try:  # pragma: no cover  (Windows only)
+        import ctypes  # noqa: PLC0415
+
+        langid = ctypes.windll.kernel32.GetUserDefaultUILanguage()
+        if langid & 0x3FF == _WINDOWS_JAPANESE:
+            return "ja_JP"
+        import warnings  # noqa: PLC0415
+
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", DeprecationWarning)
+            return locale.getdefaultlocale()[0] or ""
+    except (AttributeError, OSError, ValueError):  # pragma: no cover
+        return ""
 
 
 def catalog_path() -> Path:
@@ -154,6 +232,9 @@ VALUES = [
     r"\bof (?P<v>{names}(?:, {names})*)(?= is | \()",
     r"^(?:K_m of|drawing) (?P<v>.+)$",
     r"(?<![\w-])(?P<v>--[a-z][a-z-]*)(?![\w-])",
+    r"(?P<v>(?P<q>['\"]).*?…(?P=q) \(\d+ more characters\))",  # a clipped value (_safe.cell)
+    rf"(?<=: )(?P<v>{_COLUMN} \S+ \w+)(?= is beyond the physical range)",
+    r"at most (?P<v>\S+ (?:s|V|deg)) in magnitude",
 ]
 #: Patterns whose group ``t`` is a message of its own, translated on its own.
 NESTED = [
@@ -213,10 +294,18 @@ class Messages:
     @contextmanager
     def figure(self, fig):
         """Within the block the figure's words are in this language (see :mod:`~derivations.i18n.figure_text`)."""
-        if not self.japanese:
-            yield []
-            return
         from matplotlib.text import Text  # noqa: PLC0415  (matplotlib only when drawing)
+
+        if not self.japanese:
+            saved = [(t, t.get_text()) for t in fig.findobj(Text) if JAPANESE.search(t.get_text())]
+            for t, text in saved:
+                t.set_text(english_figure_text(text))
+            try:
+                yield []
+            finally:
+                for t, text in saved:
+                    t.set_text(text)
+            return
 
         entries, saved = catalog().entries, []
         with translated_texts(fig, catalog()) as missing:
@@ -326,6 +415,28 @@ class Messages:
                 [re.compile(p.replace("{names}", f"(?:{names})")) for p in VALUES],
             )
         return self._patterns
+
+
+#: English of the figures' Japanese-only or bilingual texts (the rest: :func:`english_figure_text`).
+FIGURE_ENGLISH = {
+    "(a) 入力電圧": "(a) input voltage",
+    "(b) 角度": "(b) angle",
+    "measured 測定": "measured",
+    "model モデル": "model",
+    "目標角度 target": "target",
+}
+_JAPANESE_WORD = re.compile(r"\s*[^\s\x00-\x7f]*" + JAPANESE.pattern + r"[^\s\x00-\x7f]*")
+
+
+def english_figure_text(text: str) -> str:
+    """A figure's text in English: its entry in :data:`FIGURE_ENGLISH`, or without its Japanese words.
+
+    >>> english_figure_text("入力電圧 input voltage u [V]")
+    'input voltage u [V]'
+    """
+    if text in FIGURE_ENGLISH:
+        return FIGURE_ENGLISH[text]
+    return " ".join(_JAPANESE_WORD.sub(" ", text).split())
 
 
 def _partition(parts: list[str], joint: str, translate) -> list[str] | None:

@@ -46,6 +46,7 @@ from __future__ import annotations
 
 import csv
 import difflib
+import hashlib
 import json
 import math
 import numbers
@@ -59,6 +60,8 @@ import numpy as np
 
 from ..errors import InvalidTypeError, RunFormatError
 from ._header import canonical_unit, parse_header_cell
+from ._safe import MAX_CELL, clip
+from ._safe import cell as _quoted
 from ._text import DecodeError, decode
 
 __all__ = [
@@ -112,6 +115,12 @@ LIMITS = {
     "reference": (0.0, 1e6),
     "log_interval": (1e-5, 1e5),
 }
+#: Most header cells a message lists.
+MAX_HEADER_SHOWN = 8
+#: Largest magnitude of a sample, in s, V and deg: beyond it no servo run was measured (a corrupt
+#: file, or a unit off by many orders of magnitude).  Millivolts read as volts stay within it, so
+#: that the quality checks can name that mistake.
+PHYSICAL_LIMITS = {"time": 1e7, "voltage": 1e6, "angle": 1e7, "target": 1e7}
 
 
 @dataclass(frozen=True, eq=False)
@@ -136,6 +145,23 @@ class Run:
     path: Path | None = field(default=None, repr=False)
     units: dict = field(default_factory=dict, repr=False)
     encoding: str = field(default="utf-8", repr=False)
+    time_offset: float = 0.0
+
+    @property
+    def fingerprint(self) -> str:
+        """A content hash of the samples (time, voltage, angle), the same for byte-identical copies.
+
+        Two runs with one fingerprint are one measurement under two names: the
+        command line and :func:`~derivations.lab.identification.identify`
+        refuse to count it twice.
+        """
+        digest = hashlib.sha256()
+        for values in (self.time, self.voltage, self.angle):
+            # to 1e-9 (s, V, deg): a copy converted from ms or rad differs in the last bit
+            array = np.ascontiguousarray(np.round(np.asarray(values, dtype=float), 9) + 0.0)
+            digest.update(len(array).to_bytes(8, "little"))
+            digest.update(array.tobytes())
+        return digest.hexdigest()
 
     @property
     def samples_per_log(self) -> int:
@@ -236,11 +262,17 @@ def load_run(path, metadata: dict | None = None, *, names: dict | None = None) -
     meta = _read_metadata(path, metadata, names or {})
     table = _read_table(path)
     units = _merge_units(path, meta, table)
-    columns = {
-        name: values * UNITS[name][units.get(name, _DEFAULT_UNITS[name])]
-        for name, values in table.columns.items()
-    }
+    with np.errstate(over="ignore"):  # 1e308 rad is inf deg: refused just below
+        columns = {
+            name: values * UNITS[name][units.get(name, _DEFAULT_UNITS[name])]
+            for name, values in table.columns.items()
+        }
+    _check_range(path, columns, table, units)
     _check_time(path, columns["time"], table.lines, meta, units)
+    offset = float(columns["time"][0])
+    if offset != 0:
+        # a logger that counts from when it was switched on: the step is at the first row
+        columns["time"] = np.round(columns["time"] - offset, 9)
     if columns["angle"][0] == meta["reference"]:
         raise RunFormatError(
             f"{path}:{table.lines[0]}: the angle starts at the reference "
@@ -266,6 +298,7 @@ def load_run(path, metadata: dict | None = None, *, names: dict | None = None) -
         path=path,
         units={name: units.get(name, _DEFAULT_UNITS[name]) for name in table.columns},
         encoding=table.encoding,
+        time_offset=offset,
     )
 
 
@@ -350,7 +383,7 @@ def _read_metadata(path: Path, given: dict | None, names: dict) -> dict:
     if table is not None and (isinstance(table, bool) or not isinstance(table, int)):
         raise RunFormatError(
             f"{origin.get('table', where)} must be a table number (an integer) or null, "
-            f"got {table!r}"
+            f"got {_shown_value(table)}"
         )
     description = meta.get("description", "")
     if not isinstance(description, str):
@@ -376,7 +409,7 @@ def _metadata_number(where: str, key: str, value) -> float:
         except ValueError:
             pass
         raise RunFormatError(
-            f"{where} must be a finite number ({what}), got the string {value!r}{hint}"
+            f"{where} must be a finite number ({what}), got the string {_shown_value(value)}{hint}"
         )
     if isinstance(value, bool) or not isinstance(value, numbers.Real):
         raise RunFormatError(f"{where} must be a finite number ({what}), got {_json_type(value)}")
@@ -408,18 +441,21 @@ def _metadata_units(where: str, units) -> dict:
     if not isinstance(units, dict):
         raise RunFormatError(
             f"{where} must map column names to units, e.g. "
-            f'{{"time": "ms"}}, got a {_json_type(units)}: {units!r}'
+            f'{{"time": "ms"}}, got a {_json_type(units)}: {_shown_value(units)}'
         )
     out = {}
     for column, unit in units.items():
         if column not in UNITS:
             raise RunFormatError(
-                f"{where}: units given for unknown column {column!r} (known: {', '.join(UNITS)})"
+                f"{where}: units given for unknown column {_shown_value(column)} "
+                f"(known: {', '.join(UNITS)})"
             )
         canonical = canonical_unit(unit)
         if canonical not in UNITS[column]:
             known = ", ".join(UNITS[column])
-            raise RunFormatError(f"{where}: unknown unit {unit!r} for {column} (known: {known})")
+            raise RunFormatError(
+                f"{where}: unknown unit {_shown_value(unit)} for {column} (known: {known})"
+            )
         out[column] = canonical
     return out
 
@@ -448,8 +484,16 @@ class _Table:
     encoding: str
 
 
-def _show(cell: str) -> str:
-    return cell if cell.isprintable() and cell.strip() == cell and cell else repr(cell)
+def _show(text: str) -> str:
+    """A header cell for a message: as it is if plain, else quoted (and clipped)."""
+    if text.isprintable() and text.strip() == text and text and len(text) <= MAX_CELL:
+        return text
+    return _quoted(text)
+
+
+def _shown_value(value) -> str:
+    """Any metadata value for a message, at most about MAX_CELL characters."""
+    return _quoted(value) if isinstance(value, str) else clip(repr(value), MAX_CELL, "…")
 
 
 def _split(line: str, delimiter: str) -> list[str]:
@@ -505,7 +549,7 @@ def _read_table(path: Path) -> _Table:
         row, col = np.argwhere(bad)[0]
         text_cell = _split(data[row], delimiter)[col].strip()
         raise RunFormatError(
-            f"{path}:{line_numbers[row]}: {names[col]} {text_cell!r} is not a finite number"
+            f"{path}:{line_numbers[row]}: {names[col]} {_quoted(text_cell)} is not a finite number"
         )
     columns = {name: np.ascontiguousarray(values[:, j]) for j, name in enumerate(names)}
     return _Table(columns, line_numbers, header_line, header_units, encoding)
@@ -513,7 +557,9 @@ def _read_table(path: Path) -> _Table:
 
 def _header(path: Path, line: int, cells: list[str], encoding: str):
     parsed = [parse_header_cell(cell) for cell in cells]
-    shown = ", ".join(_show(c) for c in cells)
+    shown = ", ".join(_show(c) for c in cells[:MAX_HEADER_SHOWN])
+    if len(cells) > MAX_HEADER_SHOWN:
+        shown += f", … {len(cells) - MAX_HEADER_SHOWN} more cells"
     found = [column for column, _ in parsed]
     missing = [c for c in REQUIRED_COLUMNS if c not in found]
     if missing and not any(found):
@@ -535,7 +581,7 @@ def _header(path: Path, line: int, cells: list[str], encoding: str):
         if unit is not None:
             if unit not in UNITS[column]:
                 raise RunFormatError(
-                    f"{path}:{line}: unknown unit {unit.lstrip('?')!r} for {column} in the "
+                    f"{path}:{line}: unknown unit {_shown_value(unit.lstrip('?'))} for {column} in the "
                     f"header (known: {', '.join(UNITS[column])})"
                 )
             units[column] = unit
@@ -587,10 +633,13 @@ def _parse_number(path: Path, line: int, column: str, text: str) -> float:
         value = float(normal)
     except ValueError:
         hint = f" (a decimal comma? write {text.replace(',', '.')})" if "," in text else ""
-        shown = text if len(text) <= 40 else text[:37] + "..."
-        raise RunFormatError(f"{path}:{line}: {column} {shown!r} is not a number{hint}") from None
+        if len(text) > 40:
+            hint = ""
+        raise RunFormatError(
+            f"{path}:{line}: {column} {_quoted(text, 40)} is not a number{hint}"
+        ) from None
     if not math.isfinite(value):
-        raise RunFormatError(f"{path}:{line}: {column} {text!r} is not a finite number")
+        raise RunFormatError(f"{path}:{line}: {column} {_quoted(text)} is not a finite number")
     return value
 
 
@@ -639,6 +688,24 @@ def _check_time(path: Path, time: np.ndarray, lines, meta: dict, units: dict) ->
     raise RunFormatError(
         f"{path}:{lines[i]}: time step {d:g} s, but the metadata's log_interval is {step:g} s{hint}"
     )
+
+
+def _check_range(path: Path, columns: dict, table: _Table, units: dict) -> None:
+    """Samples beyond :data:`PHYSICAL_LIMITS` (e.g. 1e308) are refused, naming the first."""
+    for name, values in columns.items():
+        limit = PHYSICAL_LIMITS[name]
+        with np.errstate(invalid="ignore", over="ignore"):
+            beyond = np.nonzero(~(np.abs(values) <= limit))[0]
+        if beyond.size:
+            i = int(beyond[0])
+            raw = table.columns[name][i]
+            unit = units.get(name, _DEFAULT_UNITS[name])
+            si = "s" if name == "time" else ("V" if name == "voltage" else "deg")
+            raise RunFormatError(
+                f"{path}:{table.lines[i]}: {name} {raw:g} {unit} is beyond the physical range "
+                f"of a servo run (at most {limit:g} {si} in magnitude): a corrupt file, or "
+                "the wrong unit?"
+            )
 
 
 def _check_target(path: Path, target: np.ndarray, lines, meta: dict, units: dict) -> None:

@@ -246,8 +246,20 @@ def test_the_figure_in_english(monkeypatch, capsys, english_locale, tmp_path):
     saved = _figure_texts(monkeypatch)
     code, _, _ = _run([str(_user_run(tmp_path)), "--out", str(tmp_path)], capsys)
     assert code == 0
-    assert "入力電圧 input voltage u [V]" in saved[0] and "measured 測定" in saved[0]
-    assert "定数ゲイン g = 1.0, サンプリング周期 T = 0.1 s" in saved[0]
+    texts = saved[0]
+    for text in (
+        "gain g = 1.0, sampling period T = 0.1 s",
+        "input voltage u [V]",
+        "output angle θ [deg]",
+        "time t [s]",
+        "measured",
+        "model",
+        "target",
+        "(a) input voltage",
+        "(b) angle",
+    ):
+        assert text in texts, (text, texts)
+    assert not [t for t in texts if JAPANESE.search(t)], texts  # no Japanese-only title left
 
 
 # --- bad input in Japanese: one line, exit 2, every message translated -------------------------
@@ -381,7 +393,7 @@ ENTRIES = [e for e in PO if not e.obsolete]
 KEPT = {
     "deg", "rad", "ms", "mV", "RMS", "JSON", "CSV", "UTF", "BOM", "NUL", "Python", "null",
     "nan", "inf", "gain", "period", "reference", "target", "time", "voltage", "angle", "servo",
-    "LC_ALL", "LC_MESSAGES", "LANG", "SERVO_Z_DATA", "log_interval", "metadata", "sys",
+    "LC_ALL", "LC_MESSAGES", "LANG", "LANGUAGE", "SERVO_Z_DATA", "log_interval", "metadata", "sys",
     "set_int_max_str_digits", "u_min", "u_max", "K_c", "K_m", "Shift_JIS", "cp932", "MB", "csv",
 }  # fmt: skip
 

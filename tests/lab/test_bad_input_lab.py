@@ -658,10 +658,11 @@ def test_cli_as_a_process_has_no_traceback(tmp_path):
 
 
 def test_same_stem_in_two_folders_gets_two_names(tmp_path, capsys):
-    for group in ("group1", "group2"):
+    table4 = data_directory() / "table4_g1.0_T0.5.csv"  # two runs: a copy would be refused
+    for group, source in (("group1", TABLE3), ("group2", table4)):
         (tmp_path / group).mkdir()
-        shutil.copy(TABLE3, tmp_path / group / "run.csv")
-        shutil.copy(TABLE3.with_suffix(".json"), tmp_path / group / "run.json")
+        shutil.copy(source, tmp_path / group / "run.csv")
+        shutil.copy(source.with_suffix(".json"), tmp_path / group / "run.json")
     out = tmp_path / "fig"
     assert (
         main(
