@@ -65,7 +65,7 @@ it did not rise or settle), ``overshoot_percent``,
 ``steady_state_error_deg``, ``rms_error_deg`` (of the identified model),
 ``stable_gain_bound`` (at this period) and ``figure`` (its path, or null).
 Numbers are numbers (in ``csv``: ``repr`` of the float), units are in the
-key names.
+key names.  :data:`JSON_SCHEMA` is the same as a JSON Schema.
 
 Batch mode
 ----------
@@ -114,7 +114,7 @@ from .messages import LANGUAGES, Messages, display_width, language_from_environm
 from .runs import CLI_FLAGS, UNITS, RunFormatError, bundled_runs, load_run
 from .servo_model import simulate_run
 
-__all__ = ["main", "SCHEMA", "FORMATS", "RUN_FIELDS", "PARAMETER_UNITS"]
+__all__ = ["main", "SCHEMA", "JSON_SCHEMA", "FORMATS", "RUN_FIELDS", "PARAMETER_UNITS"]
 
 PROG = "servo-z-analyse"
 
@@ -164,6 +164,69 @@ RUN_FIELDS = (
     "stable_gain_bound",
     "figure",
 )
+
+_NUMBER = {"type": ["number", "null"]}
+#: The JSON output as a JSON Schema (draft 2020-12); the tests validate the output against it.
+JSON_SCHEMA = {
+    "$schema": "https://json-schema.org/draft/2020-12/schema",
+    "title": SCHEMA,
+    "type": "object",
+    "required": ["schema", "version", "language", "model", "runs", "warnings", "notes"],
+    "additionalProperties": False,
+    "properties": {
+        "schema": {"const": SCHEMA},
+        "version": {"type": "string"},
+        "language": {"enum": list(LANGUAGES)},
+        "model": {
+            "type": "object",
+            "required": [
+                "parameters",
+                "loop_gain_per_gain_1_per_s",
+                "stable_gain_bound_times_period_s",
+            ],
+            "additionalProperties": False,
+            "properties": {
+                "parameters": {
+                    "type": "object",
+                    "propertyNames": {"enum": list(PARAMETER_UNITS)},
+                    "additionalProperties": {
+                        "type": "object",
+                        "required": ["value", "stderr", "unit", "method", "prior"],
+                        "additionalProperties": False,
+                        "properties": {
+                            "value": {"type": "number"},
+                            "stderr": _NUMBER,
+                            "unit": {"type": "string"},
+                            "method": {"type": "string"},
+                            "prior": {"type": "boolean"},
+                        },
+                    },
+                },
+                "loop_gain_per_gain_1_per_s": {"type": "number"},
+                "stable_gain_bound_times_period_s": {"type": "number"},
+            },
+        },
+        "runs": {
+            "type": "array",
+            "items": {
+                "type": "object",
+                "required": list(RUN_FIELDS),
+                "additionalProperties": False,
+                "properties": {
+                    **{k: _NUMBER for k in RUN_FIELDS},
+                    "run": {"type": ["string", "null"]},
+                    "file": {"type": ["string", "null"]},
+                    "status": {"enum": ["ok", "error"]},
+                    "error": {"type": ["string", "null"]},
+                    "rows": {"type": ["integer", "null"]},
+                    "figure": {"type": ["string", "null"]},
+                },
+            },
+        },
+        "warnings": {"type": "array", "items": {"type": "string"}},
+        "notes": {"type": "array", "items": {"type": "string"}},
+    },
+}
 
 #: Above this many rows in all (or this many bytes of files) progress is shown.
 PROGRESS_ROWS = 50_000
