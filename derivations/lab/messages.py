@@ -254,6 +254,12 @@ JOINTS = (
     ("; so ", "。したがって、"),
     ("; ", "。"),
 )
+#: The marks of a clipped value (:func:`derivations.lab._safe.cell`, a long header), translated
+#: after the rest of the message.
+_CLIPPED = (
+    (re.compile(r"(?<=…['\"]) \((\d+) more characters\)"), "({1} more characters)"),
+    (re.compile(r"… (\d+) more cells\b"), "… {1} more cells"),
+)
 # English apostrophes that are not quotes (template_of would pair them with a quote).
 _APOSTROPHES = [(re.compile(r"(?<=[a-z])'s\b"), "’s"), (re.compile(r"\bruns' "), "runs’ ")]
 
@@ -342,11 +348,14 @@ class Messages:
         if not self.japanese or not text:
             return text
         try:
-            return self._message(str(text))
+            out = self._message(str(text))
         except MissingTranslation:
             if STRICT:
                 raise
             return text
+        for pattern, template in _CLIPPED:  # inside values kept as they are
+            out = pattern.sub(lambda m, t=template: fill(self.text(t), [m[1]]), out)
+        return out
 
     def _missing(self, text: str) -> str:
         if STRICT:

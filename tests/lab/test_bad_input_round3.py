@@ -313,7 +313,11 @@ def test_a_huge_value_gives_a_short_message(tmp_path, capsys, case):
 def test_a_huge_value_in_japanese(tmp_path, capsys, strict):
     path = battery.write(tmp_path, LONG_CASES["10 MB header cell"][0], META, "long")
     line = _one_error_line(*_run([str(path), "--no-figures", "-q", "--lang", "ja"], capsys), "ja")
-    assert "未知の列" in line or "列" in line
+    assert "不明な列 'aaaa" in line and "…'（ほか 9999940 文字）" in line
+    assert "more characters" not in line
+    path = battery.write(tmp_path, LONG_CASES["100000 header cells"][0], META, "wide")
+    line = _one_error_line(*_run([str(path), "--no-figures", "-q", "--lang", "ja"], capsys), "ja")
+    assert "…（ほか 99994 列）" in line and "more cells" not in line
 
 
 def test_a_huge_argument_gives_a_short_message(capsys):
