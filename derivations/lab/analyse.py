@@ -65,12 +65,13 @@ it did not rise or settle), ``overshoot_percent``,
 ``steady_state_error_deg``, ``rms_error_deg`` (of the identified model),
 ``stable_gain_bound`` (at this period) and ``figure`` (its path, or null).
 Numbers are numbers (in ``csv``: ``repr`` of the float), units are in the
-key names.  :data:`JSON_SCHEMA` is the same as a JSON Schema.
+key names; strings have their control characters escaped as in the text
+output.  :data:`JSON_SCHEMA` is the same as a JSON Schema.
 
 Batch mode
 ----------
 ``--batch FOLDER`` analyses every ``*.csv`` in the folder (not its
-subfolders, in name order) and prints one summary: one row per file.  A
+subfolders nor hidden files, in name order) and prints one summary: one row per file.  A
 file that fails to load -- or is a copy of another -- gets a row with
 ``status`` ``error`` and its message, and the others are analysed together
 (exit status 1); if no file loads, or the model cannot be identified from
@@ -699,7 +700,11 @@ def _batch_files(folder: Path) -> list[Path]:
             raise RunFormatError(f"--batch {folder}: is not a folder")
         raise RunFormatError(f"--batch {folder}: no such folder")
     files = sorted(
-        (f for f in folder.iterdir() if f.suffix.lower() == ".csv" and f.is_file()),
+        (
+            f
+            for f in folder.iterdir()
+            if f.suffix.lower() == ".csv" and not f.name.startswith(".") and f.is_file()
+        ),  # not hidden files (macOS writes ._name.csv next to each file on a USB stick)
         key=lambda f: f.name,
     )
     if not files:

@@ -457,6 +457,11 @@ def _check_runs(runs) -> list:
             )
         if len(run.time) < 2:
             raise InvalidArgumentError(f"run {run.name!r} has fewer than two samples")
+        if run.time[0] != 0:
+            raise InvalidArgumentError(
+                f"run {run.name!r}: its time starts at {float(run.time[0]):g} s, not at 0; the "
+                "step is taken at t = 0 (subtract the first time, as the loader does)"
+            )
         for j, other in enumerate(runs[:i]):
             if other is run or (
                 run.path is not None and other.path is not None and _same_file(run.path, other.path)

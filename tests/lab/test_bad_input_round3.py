@@ -105,6 +105,26 @@ def test_the_shift_is_said_in_japanese(tmp_path, capsys, strict):
     )
 
 
+def test_identify_refuses_a_run_that_does_not_start_at_zero(strict):
+    run = load_run(TABLE3)
+    late = replace(run, time=run.time + 1000.0)
+    with pytest.raises(InvalidArgumentError, match=r"its time starts at 1000 s, not at 0") as info:
+        identify([late])
+    assert (
+        "実験 'table3_g1.0_T0.1': 時間が 0 ではなく 1000 s から始まっている"
+        in messages.Messages("ja").message(str(info.value))
+    )
+
+
+def test_a_batch_skips_hidden_files(tmp_path, capsys):
+    folder = tmp_path / "runs"
+    folder.mkdir()
+    _copies(folder, 1)
+    (folder / "._copy0.csv").write_bytes(b"\x00\x05\x16\x07 Mac OS X resource fork")
+    code, out, _ = _run(["--batch", str(folder), "--format", "csv", "--no-figures", "-q"], capsys)
+    assert code == 0 and len(out.splitlines()) == 2
+
+
 def test_the_bundled_runs_start_at_zero():
     assert [r.time_offset for r in bundled_runs()] == [0.0] * 6
 
