@@ -40,7 +40,9 @@ Output formats (``--format``)
 -----------------------------
 ``text`` (the default) is the report for people.  ``json`` and ``csv`` are
 for scripts; their keys do not depend on the language (the texts in them --
-errors, methods, warnings -- do).  ``json`` prints one object::
+errors, methods, warnings -- do).  Progress, warnings and errors go to
+stderr in every format; on an error (exit status 2) nothing is printed on
+stdout.  ``json`` prints one object::
 
     {"schema": "servo-z-analyse/1",        # changes only with the schema
      "version": "0.4.0",                   # derivations.__version__

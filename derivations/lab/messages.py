@@ -157,7 +157,7 @@ def system_language() -> str:
         name = ""
     if name or sys.platform != "win32":
         return name
-    try:  # pragma: no cover  (Windows only)
+    try:  # Windows
         import ctypes  # noqa: PLC0415
 
         langid = ctypes.windll.kernel32.GetUserDefaultUILanguage()
@@ -168,7 +168,7 @@ def system_language() -> str:
         with warnings.catch_warnings():
             warnings.simplefilter("ignore", DeprecationWarning)
             return locale.getdefaultlocale()[0] or ""
-    except (AttributeError, OSError, ValueError):  # pragma: no cover
+    except (AttributeError, OSError, ValueError):
         return ""
 
 

@@ -348,9 +348,11 @@ def _read_metadata(path: Path, given: dict | None, names: dict) -> dict:
     if missing:
         flags = ", ".join(CLI_FLAGS[k] for k in missing)
         typos = [
-            f"{k!r} for {m!r}"
+            f"{_shown_value(k)} for {m!r}"
             for m in missing
-            for k in difflib.get_close_matches(m, [str(k) for k in meta], n=1, cutoff=0.6)
+            for k in difflib.get_close_matches(
+                m, [str(k) for k in meta if len(str(k)) <= 2 * MAX_CELL], n=1, cutoff=0.6
+            )
         ]
         hint = f"; a typo? the metadata has {', '.join(typos)}" if typos else ""
         raise RunFormatError(

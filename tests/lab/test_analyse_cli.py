@@ -310,3 +310,20 @@ def test_json_for_a_script_as_a_process(tmp_path):
     document = json.loads(proc.stdout)
     _validate(document)
     assert document["runs"][0]["run"] == "table3_g1.0_T0.1"
+
+
+@pytest.mark.parametrize("langid, expected", [(0x0411, "ja_JP"), (0x0409, "en_US")])
+def test_the_windows_ui_language(monkeypatch, langid, expected):
+    import ctypes
+    import locale
+
+    class Kernel32:
+        @staticmethod
+        def GetUserDefaultUILanguage():
+            return langid
+
+    monkeypatch.setattr(messages.sys, "platform", "win32")
+    monkeypatch.setattr(locale, "getlocale", lambda *a: (None, None))
+    monkeypatch.setattr(locale, "getdefaultlocale", lambda *a: ("en_US", "cp1252"), raising=False)
+    monkeypatch.setattr(ctypes, "windll", type("windll", (), {"kernel32": Kernel32}), raising=False)
+    assert SYSTEM_LANGUAGE() == expected

@@ -309,23 +309,49 @@ def test_an_escape_in_an_argument_is_escaped(capsys):
 
 # --- no message is longer than MAX_MESSAGE characters -------------------------------------------
 
-LONG_CASES = {
-    "10 MB header cell": ("time,voltage," + "a" * 10_000_000 + "\n0,0,0\n0.1,1,1\n", META),
-    "100000 header cells": (",".join(["time", "voltage"] + ["x"] * 100_000) + "\n0,0\n", META),
-    "1 MB number": (battery.GOOD + "0.3," + "1" * 1_000_000 + "x,1,60\n", META),
-    "900 kB metadata string": (battery.GOOD, {**META, "gain": "x" * 900_000}),
-    "900 kB unit": (battery.GOOD, {**META, "units": {"angle": "u" * 900_000}}),
+LONG_CASES = {  # (csv text, metadata, what the message says)
+    "10 MB header cell": (
+        "time,voltage," + "a" * 10_000_000 + "\n0,0,0\n0.1,1,1\n",
+        META,
+        "more characters",
+    ),
+    "100000 header cells": (
+        ",".join(["time", "voltage"] + ["x"] * 100_000) + "\n0,0\n",
+        META,
+        "99994 more cells",
+    ),
+    "1 MB number": (
+        battery.GOOD + "0.3," + "1" * 1_000_000 + "x,1,60\n",
+        META,
+        "more characters",
+    ),
+    "900 kB metadata string": (battery.GOOD, {**META, "gain": "x" * 900_000}, "more characters"),
+    "900 kB unit": (
+        battery.GOOD,
+        {**META, "units": {"angle": "u" * 900_000}},
+        "more characters",
+    ),
+    "900 kB key": (
+        battery.GOOD,
+        {"gain" + "n" * 900_000: 1, "period": 0.1, "reference": 60},
+        "missing metadata: gain",
+    ),
+    "900 kB column in units": (
+        battery.GOOD,
+        {**META, "units": {"c" * 900_000: "s"}},
+        "more characters",
+    ),
 }
 
 
 @pytest.mark.parametrize("case", LONG_CASES)
 def test_a_huge_value_gives_a_short_message(tmp_path, capsys, case):
-    text, meta = LONG_CASES[case]
+    text, meta, fragment = LONG_CASES[case]
     path = battery.write(tmp_path, text, meta, "long")
     with pytest.raises(RunFormatError) as info:
         load_run(path)
     assert len(str(info.value)) < 2000 and str(path.parent) in str(info.value)
-    assert "more c" in str(info.value)  # "... N more characters" or "... N more cells"
+    assert fragment in str(info.value)
     line = _one_error_line(*_run([str(path), "--no-figures", "-q"], capsys))
     assert str(path.parent) in line
 
