@@ -231,10 +231,14 @@ def voltage_resolution(runs) -> float:
     values = np.unique(np.round(np.concatenate([r.voltage for r in runs]), 9))
     steps = np.diff(values)
     if not np.any(steps > 0):
+        why = (
+            "(all-zero data? the controller never acted)"
+            if values[0] == 0
+            else "(a constant voltage: the controller never responded to the angle)"
+        )
         raise InvalidArgumentError(
             f"cannot identify the voltage resolution: the logged voltage of "
-            f"{', '.join(r.name for r in runs)} is {values[0]:g} V throughout (all-zero data? "
-            "the controller never acted)"
+            f"{', '.join(r.name for r in runs)} is {values[0]:g} V throughout {why}"
         )
     return float(np.round(steps[steps > 0].min(), 9))
 

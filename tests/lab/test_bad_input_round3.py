@@ -257,6 +257,15 @@ def test_the_cli_refuses_1e308_without_a_runtime_warning(tmp_path, capsys, stric
     assert not out_dir.exists()
 
 
+@pytest.mark.parametrize("lang", ["en", "ja"])
+def test_a_constant_voltage_is_not_called_all_zero(tmp_path, capsys, strict, lang):
+    rows = "".join(f"{k * 0.1:.1f},3,{min(60, 2 * k)}\n" for k in range(60))
+    path = battery.write(tmp_path, "time,voltage,angle\n" + rows, META, "const")
+    line = _one_error_line(*_run([str(path), "--no-figures", "--lang", lang], capsys), lang)
+    assert "3 V" in line and "all-zero" not in line and "すべてゼロ" not in line
+    assert ("a constant voltage" if lang == "en" else "電圧が一定") in line
+
+
 # --- names with control characters are printed escaped ------------------------------------------
 
 NAMES = {
@@ -375,3 +384,19 @@ def test_clip_says_how_much_was_left_out():
     assert clip("abc" * 1000, 10) == "abcabcabca… 2990 more characters"
     assert clip("short") == "short"
     assert math.isfinite(MAX_MESSAGE)
+
+
+EVERY_CONTROL = "".join(chr(c) for c in [*range(1, 32), 127, *range(0x80, 0xA0)] if chr(c) != "/")
+
+
+@pytest.mark.parametrize("fmt", ["text", "csv", "json"])
+def test_every_control_character_in_a_name_is_escaped(tmp_path, capsys, fmt):
+    path = tmp_path / f"r{EVERY_CONTROL}\u2028\u200b.csv"
+    shutil.copy(TABLE3, path)
+    shutil.copy(TABLE3.with_suffix(".json"), path.with_suffix(".json"))
+    code, out, err = _run([str(path), "--no-figures", "-q", "--format", fmt], capsys)
+    assert code == 0 and "Traceback" not in err
+    unsafe = set(EVERY_CONTROL + "\u2028\u200b") - {"\n"}
+    assert not unsafe & set(out + err)
+    if fmt == "csv":
+        assert out.count("\n") == 2  # a header and one row: no line break from the name
