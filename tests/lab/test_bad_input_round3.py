@@ -159,7 +159,7 @@ def test_distinct_runs_are_not_taken_for_copies(tmp_path):
 
 COPY_CASES = {
     "two copies": lambda p: _copies(p, 2),
-    "many copies": lambda p: _copies(p, 12),
+    "200 copies": lambda p: _copies(p, 200),
     "a copy in ms": lambda p: [
         battery.write(p, battery._table3_text("time,voltage,angle"), META, "in_s"),
         battery.write(p, _rows(scale=1000), {**META, "units": {"time": "ms"}}, "in_ms"),
