@@ -327,3 +327,18 @@ def test_the_windows_ui_language(monkeypatch, langid, expected):
     monkeypatch.setattr(locale, "getdefaultlocale", lambda *a: ("en_US", "cp1252"), raising=False)
     monkeypatch.setattr(ctypes, "windll", type("windll", (), {"kernel32": Kernel32}), raising=False)
     assert SYSTEM_LANGUAGE() == expected
+
+
+def test_a_batch_in_japanese(capsys, monkeypatch, tmp_path):
+    monkeypatch.setattr(messages, "STRICT", True)
+    folder = _folder(tmp_path)
+    code, out, err = _run(["--batch", str(folder), "--no-figures", "-q", "--lang", "ja"], capsys)
+    assert code == 1 and "Traceback" not in err
+    assert f"解析しなかった: {folder}/broken.csv:3: 列 voltage の値 'x' は数値ではない" in out
+    assert err.startswith("servo-z-analyse: 警告: ")
+    code, out, _ = _run(
+        ["--batch", str(folder), "--no-figures", "-q", "--lang", "ja", "--format", "json"], capsys
+    )
+    document = json.loads(out)
+    _validate(document)
+    assert document["language"] == "ja" and "数値ではない" in document["runs"][0]["error"]
