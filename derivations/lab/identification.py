@@ -231,10 +231,14 @@ def voltage_resolution(runs) -> float:
     values = np.unique(np.round(np.concatenate([r.voltage for r in runs]), 9))
     steps = np.diff(values)
     if not np.any(steps > 0):
+        why = (
+            "(all-zero data? the controller never acted)"
+            if values[0] == 0
+            else "(a constant voltage: the controller never responded to the angle)"
+        )
         raise InvalidArgumentError(
             f"cannot identify the voltage resolution: the logged voltage of "
-            f"{', '.join(r.name for r in runs)} is {values[0]:g} V throughout (all-zero data? "
-            "the controller never acted)"
+            f"{', '.join(r.name for r in runs)} is {values[0]:g} V throughout {why}"
         )
     return float(np.round(steps[steps > 0].min(), 9))
 
@@ -448,6 +452,7 @@ def _check_runs(runs) -> list:
     if not runs:
         raise InvalidArgumentError("identify() needs at least one run")
     names: dict = {}
+    prints: dict = {}  # fingerprint -> position: identical data under two names
     for i, run in enumerate(runs):
         if not isinstance(run, Run):
             raise InvalidTypeError(
@@ -456,6 +461,11 @@ def _check_runs(runs) -> list:
             )
         if len(run.time) < 2:
             raise InvalidArgumentError(f"run {run.name!r} has fewer than two samples")
+        if run.time[0] != 0:
+            raise InvalidArgumentError(
+                f"run {run.name!r}: its time starts at {float(run.time[0]):g} s, not at 0; the "
+                "step is taken at t = 0 (subtract the first time, as the loader does)"
+            )
         for j, other in enumerate(runs[:i]):
             if other is run or (
                 run.path is not None and other.path is not None and _same_file(run.path, other.path)
@@ -463,6 +473,13 @@ def _check_runs(runs) -> list:
                 raise InvalidArgumentError(
                     f"run {run.name!r} is given twice (positions {j} and {i}); each run counts once"
                 )
+        if run.fingerprint in prints:
+            j = prints[run.fingerprint]
+            raise InvalidArgumentError(
+                f"run {run.name!r} has the same samples as run {runs[j].name!r} (positions {j} "
+                f"and {i}): one measurement under two names counts once"
+            )
+        prints[run.fingerprint] = i
         if run.name in names:
             raise InvalidArgumentError(
                 f"two runs are named {run.name!r} (positions {names[run.name]} and {i}); "
