@@ -3,7 +3,7 @@
 #   make test       -- every test, lint included (sets up .venv on first use; what CI runs)
 # and, for developers:
 #   make check      -- the fast loop: lint + every test not marked slow (no notebooks, PDFs, site, wheel)
-#   make lint       -- ruff check + ruff format --check
+#   make lint       -- ruff check + ruff format --check + mypy (the public signatures)
 #   make format     -- ruff format + ruff check --fix
 #   make notebooks  -- re-execute the notebooks in place (refresh their stored outputs)
 #   make translations -- update the Japanese catalogs from the notebooks, list what to translate
@@ -38,6 +38,7 @@ check: lint
 lint: $(STAMP)
 	$(VENV)/bin/ruff check .
 	$(VENV)/bin/ruff format --check .
+	$(VENV)/bin/mypy
 
 format: $(STAMP)
 	$(VENV)/bin/ruff format .

@@ -54,7 +54,8 @@ def _split(P: sp.Expr, z: sp.Symbol, x: sp.Symbol, consts):
     if poly.degree(x) != 1:
         return None
     n = poly.degree(z)
-    a, b = [[] for _ in range(n + 1)], [[] for _ in range(n + 1)]
+    a: list[list[sp.Expr]] = [[] for _ in range(n + 1)]
+    b: list[list[sp.Expr]] = [[] for _ in range(n + 1)]
     for (i, j, *rest), c in poly.terms():
         (a if j == 0 else b)[i].append(c * sp.Mul(*(g**e for g, e in zip(gens, rest))))
     return [sp.Add(*t) for t in a], [sp.Add(*t) for t in b]

@@ -18,7 +18,8 @@ def value_at(poly: sp.Poly, root: sp.Expr) -> sp.Expr:
 
 def real_imag_at(poly: sp.Poly, u: sp.Expr, v: sp.Expr) -> tuple[sp.Expr, sp.Expr]:
     """Real and imaginary parts of ``poly(u + i v)`` for real u, v."""
-    re_sum, im_sum = [], []
+    re_sum: list[sp.Expr] = []
+    im_sum: list[sp.Expr] = []
     for (i,), c in poly.terms():
         for j in range(i + 1):  # binomial expansion of (u + i v)^i
             term = c * sp.binomial(i, j) * u ** (i - j) * v**j * (-1) ** (j // 2)

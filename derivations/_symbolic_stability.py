@@ -110,7 +110,7 @@ def _bound_pairs(condition, x, u, show):
 
 def _extreme(bounds, u, pick_larger: bool):
     """Max (or Min) of bounds, dropping every bound another one provably dominates."""
-    kept = []
+    kept: list[sp.Expr] = []
     for b in bounds:
         if b in kept:
             continue

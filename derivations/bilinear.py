@@ -15,6 +15,7 @@ from __future__ import annotations
 import sympy as sp
 
 from . import _checks
+from ._typing import ExprLike
 from .errors import InvalidArgumentError, UnitCircleRootError
 
 __all__ = ["bilinear", "MAPPINGS", "UnitCircleRootError"]
@@ -26,7 +27,7 @@ MAPPINGS = {
 }
 
 
-def bilinear(poly, z, w, mapping="standard"):
+def bilinear(poly: ExprLike, z: sp.Symbol, w: sp.Symbol, mapping: str = "standard") -> sp.Expr:
     """The w-plane polynomial ``(den)^n P(z(w))``, expanded in ``w``.
 
     Parameters

@@ -37,6 +37,7 @@ from ._laurent import local_coefficients
 from ._poles import FORMS
 from ._regimes import by_pole_structure
 from ._root_values import real_imag_at, value_at
+from ._typing import ExprLike
 from .errors import InvalidArgumentError
 
 __all__ = ["inverse_z", "tidy"]
@@ -120,7 +121,7 @@ def _sequence(fraction, roots, k, consts) -> sp.Expr:
     return sp.Add(*terms)
 
 
-def inverse_z(F, z, k, form="auto"):
+def inverse_z(F: ExprLike, z: sp.Symbol, k: sp.Symbol, form: str = "auto") -> sp.Expr:
     r"""Closed form of the sequence whose z-transform is the rational ``F(z)``.
 
     Parameters

@@ -16,6 +16,7 @@ from __future__ import annotations
 import sympy as sp
 
 from . import _checks
+from ._typing import ExprLike
 from .errors import InvalidArgumentError
 
 __all__ = ["jury_table", "jury_conditions", "next_jury_row"]
@@ -54,7 +55,7 @@ def next_jury_row(row: list) -> list:
     return [row[m] * row[k + 1] - row[0] * row[m - 1 - k] for k in range(m)]
 
 
-def jury_table(poly, z):
+def jury_table(poly: ExprLike, z: sp.Symbol) -> list[list[sp.Expr]]:
     """The reduced rows of the Jury table: ``[a_0..a_n], [b_0..b_{n-1}], ..., [q_0, q_1, q_2]``.
 
     Entry ``k`` of each list carries subscript ``k``.  With ``x`` a row of
@@ -77,7 +78,7 @@ def jury_table(poly, z):
     return rows
 
 
-def jury_conditions(poly, z):
+def jury_conditions(poly: ExprLike, z: sp.Symbol) -> list[sp.Basic]:
     """Jury's necessary and sufficient conditions for all roots in ``|z| < 1``.
 
     Parameters

@@ -58,6 +58,7 @@ class Verdict:
     """
 
     __slots__ = ("text",)
+    text: str
 
     def __init__(self, text: str) -> None:
         object.__setattr__(self, "text", str(text))
@@ -223,7 +224,7 @@ def step_metrics(t, y, r, band=0.05, *, final=None, convention="servo-z") -> Ste
         settling = float(t[settle_index])
         error = float(r - y[-1])
     else:
-        settling = error = DID_NOT_SETTLE
+        settling = error = DID_NOT_SETTLE  # type: ignore[assignment]
     peak_index = int(np.argmax(direction * y))
     peak = float(y[peak_index])
     overshoot = max(0.0, (peak - y_f) / step) * 100.0

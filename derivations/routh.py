@@ -12,6 +12,7 @@ from __future__ import annotations
 import sympy as sp
 
 from . import _checks
+from ._typing import ExprLike
 from .errors import InvalidArgumentError
 
 __all__ = ["routh_array", "hurwitz_matrix", "hurwitz_minors", "hurwitz_conditions"]
@@ -22,7 +23,9 @@ def _coefficients(poly, w):
     return p.all_coeffs()
 
 
-def routh_array(poly, w, epsilon=sp.Symbol("epsilon", positive=True)):
+def routh_array(
+    poly: ExprLike, w: sp.Symbol, epsilon: sp.Symbol = sp.Symbol("epsilon", positive=True)
+) -> list[list[sp.Expr]]:
     """The Routh array, one list per row ``w^n, w^{n-1}, ..., w^0``.
 
     Entries are built with the usual cross-multiplication rule.  A zero first
@@ -65,7 +68,7 @@ def routh_array(poly, w, epsilon=sp.Symbol("epsilon", positive=True)):
     return rows[: n + 1]
 
 
-def hurwitz_matrix(poly, w):
+def hurwitz_matrix(poly: ExprLike, w: sp.Symbol) -> sp.Matrix:
     """The ``n x n`` Hurwitz matrix ``H_ij = a_{2j-i}`` (1-based, a_k = 0 outside 0..n).
 
     Examples
@@ -86,7 +89,7 @@ def hurwitz_matrix(poly, w):
     return sp.Matrix(n, n, lambda i, j: coeff(2 * (j + 1) - (i + 1)))
 
 
-def hurwitz_minors(poly, w):
+def hurwitz_minors(poly: ExprLike, w: sp.Symbol) -> list[sp.Expr]:
     """Leading principal minors ``Delta_1 .. Delta_n`` of the Hurwitz matrix, factored.
 
     Examples
@@ -100,7 +103,7 @@ def hurwitz_minors(poly, w):
     return [sp.factor(H[:i, :i].det(method="bareiss")) for i in range(1, H.rows + 1)]
 
 
-def hurwitz_conditions(poly, w):
+def hurwitz_conditions(poly: ExprLike, w: sp.Symbol) -> list[sp.Basic]:
     """Hurwitz conditions as relationals: every coefficient and minor positive.
 
     Assumes the leading coefficient is positive (it is included as a

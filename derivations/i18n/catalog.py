@@ -127,7 +127,9 @@ def needs_translation(text: str) -> bool:
 
 def paragraphs(markdown: str) -> list[str]:
     """The blocks of a Markdown text separated by blank lines (display math stays with its block)."""
-    blocks, current, in_math = [], [], False
+    blocks: list[str] = []
+    current: list[str] = []
+    in_math = False
     for line in markdown.splitlines():
         if not line.strip() and not in_math:
             if current:

@@ -36,6 +36,7 @@ from __future__ import annotations
 import os
 from contextlib import contextmanager
 from functools import lru_cache
+from pathlib import Path
 
 from .catalog import Catalog, MissingTranslation, load_catalog, needs_translation, template_of
 
@@ -77,7 +78,7 @@ def translated_texts(fig, catalog: Catalog):
 
 @lru_cache(maxsize=4)
 def _catalog(paths: str) -> Catalog:
-    return load_catalog([p for p in paths.split(os.pathsep) if p])
+    return load_catalog([Path(p) for p in paths.split(os.pathsep) if p])
 
 
 def install_png_formatter(shell, **print_kwargs) -> None:

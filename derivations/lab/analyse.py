@@ -296,7 +296,7 @@ def _parser(tr: Messages | None = None) -> argparse.ArgumentParser:
         description=h(__doc__.split("\n\n")[0]),
         epilog=_epilog(tr),
         add_help=False,
-        formatter_class=formatter,
+        formatter_class=formatter,  # type: ignore[arg-type]
     )
     p.messages = tr
     p._positionals.title = h("positional arguments")
@@ -816,7 +816,7 @@ def _json(rows: list, ident, notes: list, tr: Messages) -> str:
         "warnings": [printable(tr.message(w)) for w in ident.warnings],
         "notes": [printable(n) for n in notes],
     }
-    for p in document["model"]["parameters"].values():
+    for p in document["model"]["parameters"].values():  # type: ignore[index]
         p["stderr"] = _finite(p["stderr"])
     return json.dumps(document, ensure_ascii=False, indent=2)
 
@@ -952,7 +952,7 @@ def _can_print_japanese() -> None:
             "日本語 ± · θ − …".encode(stream.encoding or "ascii")  # what the report prints
         except (LookupError, UnicodeEncodeError):
             with contextlib.suppress(AttributeError, ValueError):
-                stream.reconfigure(errors="backslashreplace")
+                stream.reconfigure(errors="backslashreplace")  # type: ignore[union-attr]
         except AttributeError:
             pass
 

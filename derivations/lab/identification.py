@@ -391,7 +391,7 @@ def motor_rate_output_error(
 
     # a coarse scan (within 10 % of ``start`` if given) brackets the minimum;
     # Brent's method then refines it
-    grid = np.geomspace(*bounds, 61) if start is None else np.linspace(0.9 * start, 1.1 * start, 11)
+    grid = np.geomspace(*bounds, 61) if start is None else np.linspace(0.9 * start, 1.1 * start, 11)  # type: ignore[call-overload]
     costs = [cost(k) for k in grid]
     i = int(np.argmin(costs))
     lo, hi = grid[max(i - 1, 0)], grid[min(i + 1, len(grid) - 1)]
@@ -579,9 +579,9 @@ def _identify(runs, prior, say) -> Identification:
     resolution = voltage_resolution(runs)
     try:
         delay_rms = delay_residuals(runs)
-        delay = min(delay_rms, key=delay_rms.get)
+        delay = min(delay_rms, key=delay_rms.get)  # type: ignore[arg-type]
         method = "smallest residual of u(k) on g·e(k-d)"
-        runner_up = min((d for d in delay_rms if d != delay), key=delay_rms.get)
+        runner_up = min((d for d in delay_rms if d != delay), key=delay_rms.get)  # type: ignore[arg-type]
         if prior is not None and delay_rms[runner_up] < 3 * delay_rms[delay]:
             # a smooth response fits several delays alike (u decays geometrically)
             method = (
@@ -655,12 +655,12 @@ def _identify(runs, prior, say) -> Identification:
         say(f"motor constant K_m: output-error fit over {len(fit_runs)} settled run(s)")
         pooled = motor_rate_output_error(fit_runs, base)
         if len(fit_runs) == 1:
-            per_run = [pooled]
+            per_run = [pooled]  # type: ignore[assignment]
         else:
-            per_run = []
+            per_run = []  # type: ignore[assignment]
             for r in fit_runs:
                 say(f"K_m of {r.name}")
-                per_run.append(motor_rate_output_error([r], base, start=pooled.value))
+                per_run.append(motor_rate_output_error([r], base, start=pooled.value))  # type: ignore[attr-defined]
         for run, e in zip(fit_runs, per_run):
             est[f"motor_rate[{run.name}]"] = e
         est["motor_rate"] = _with_run_scatter(pooled, [e.value for e in per_run])

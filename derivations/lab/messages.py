@@ -132,7 +132,7 @@ def language_from_environment(environ=None, system: str | None = None) -> str:
             system = system_language()
     for item in environ.get("LANGUAGE", "").split(":"):
         if item and _language_of(item) in LANGUAGES:
-            return _language_of(item)
+            return _language_of(item)  # type: ignore[return-value]
     for name in ENVIRONMENT:
         value = environ.get(name, "")
         if value:
@@ -354,7 +354,7 @@ class Messages:
                 raise
             return text
         for pattern, template in _CLIPPED:  # inside values kept as they are
-            out = pattern.sub(lambda m, t=template: fill(self.text(t), [m[1]]), out)
+            out = pattern.sub(lambda m, t=template: fill(self.text(t), [m[1]]), out)  # type: ignore[misc]
         return out
 
     def _missing(self, text: str) -> str:

@@ -34,7 +34,7 @@ def setup() -> None:
     from .figures import STYLE, register_japanese_font  # noqa: PLC0415
 
     register_japanese_font()
-    matplotlib.rcParams.update(STYLE)
+    matplotlib.rcParams.update(STYLE)  # type: ignore[arg-type]
     matplotlib.rcParams.update(
         {"figure.dpi": 100, "savefig.dpi": 200, "figure.max_open_warning": 0}
     )
