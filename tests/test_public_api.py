@@ -27,8 +27,21 @@ def test_all_is_exactly_the_public_api():
 def test_renamed_and_private_internals():
     assert not hasattr(derivations, "routh_conditions")
     assert derivations.hurwitz_conditions.__module__ == "derivations.routh"
-    for private in ("_poles", "_laurent", "_regimes", "_checks", "_atomic"):
-        assert (ROOT / "derivations" / f"{private}.py").is_file()
+    # internals are not exported: no public name is defined in a module starting with _
+    for name in derivations.__all__:
+        module = getattr(getattr(derivations, name), "__module__", "derivations")
+        assert not any(part.startswith("_") for part in module.split(".")[1:]), (name, module)
+
+
+def test_every_refusal_is_a_servo_z_error():
+    from derivations import errors
+
+    for name in errors.__all__:
+        cls = getattr(errors, name)
+        assert issubclass(cls, (errors.ServoZError, Warning)), name
+    assert issubclass(errors.InvalidArgumentError, ValueError)
+    assert issubclass(errors.InvalidTypeError, TypeError)
+    assert issubclass(errors.MissingDependencyError, ImportError)
 
 
 def test_import_loads_no_heavy_module():

@@ -97,11 +97,23 @@ def test_routh_first_column_and_hurwitz_minors_agree_on_report_w_plane():
 
 
 def test_routh_special_cases():
-    # zero first element: w^3 + w + 1 -> epsilon method; row of zeros: w^4 + 3w^2 + 2
+    """Ogata's two special cases, with the arrays written out by hand."""
+    eps = sp.Symbol("epsilon", positive=True)
+    # a zero first element: w^3 + w + 1 -> epsilon replaces it; the first column
+    # 1, eps, (eps - 1)/eps, 1 has two sign changes as eps -> 0+: two roots in Re w > 0
     rows = routh_array(w**3 + 0 * w**2 + w + 1, w)
-    assert rows[1][0] == sp.Symbol("epsilon", positive=True)
+    first = [r[0] for r in rows]
+    assert first[:2] == [1, eps] and sp.simplify(first[2] - (eps - 1) / eps) == 0 and first[3] == 1
+    assert [sp.sign(c.subs(eps, sp.Rational(1, 1000))) for c in first] == [1, 1, -1, 1]
+    # a row of zeros: w^4 + 3w^2 + 2 -> the auxiliary polynomial's derivative 4w^3 + 6w
     rows = routh_array(w**4 + 3 * w**2 + 2, w)
-    assert all(sp.simplify(e) != 0 for e in (rows[1][0], rows[2][0]))
+    assert rows == [
+        [1, 3, 2],
+        [4, 6, 0],
+        [sp.Rational(3, 2), 2, 0],
+        [sp.Rational(2, 3), 0, 0],
+        [2, 0, 0],
+    ]
 
 
 @pytest.mark.parametrize("d", range(0, 11))

@@ -775,7 +775,10 @@ def _fuzz_load(folder, data: bytes, meta):
     try:
         load_run(path)
     except RunFormatError as exc:
-        assert str(exc) and "Traceback" not in str(exc)
+        message = str(exc)
+        # one line naming the file, never a Python repr of an internal object
+        assert path.stem in message, message  # run.csv or run.json, named
+        assert "\n" not in message and "object at 0x" not in message, message
 
 
 @settings(max_examples=40, deadline=None)
