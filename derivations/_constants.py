@@ -30,7 +30,7 @@ from dataclasses import dataclass, field
 import mpmath
 import sympy as sp
 
-from ._checks import as_expr
+from ._checks import as_expr, basic
 from .errors import InvalidArgumentError, InvalidTypeError
 
 __all__ = ["Constants", "abstract_constants", "certified_sign"]
@@ -100,7 +100,7 @@ class Constants:
         ``exp``, ``cos``, ``sqrt(2)``, ``pi``, ``CRootOf``, and functions of
         the parameters such as ``exp(-T/tau)`` -- becomes a generator.
         """
-        return _abstract(sp.sympify(expr), self, frozenset(variables))
+        return _abstract(basic(expr), self, frozenset(variables))
 
     # -- using ------------------------------------------------------------------
     @property
@@ -111,7 +111,7 @@ class Constants:
         """Put the constants back (``RootSum`` and ``Piecewise`` included)."""
         if not self.values:
             return expr
-        return _restore(sp.sympify(expr), self.values)
+        return _restore(basic(expr), self.values)
 
     def sign(self, expr) -> int | None:
         """+1, -1 or 0 when certain; None when it cannot be decided.
@@ -120,7 +120,7 @@ class Constants:
         expressions whose constants are all numbers are evaluated in
         interval arithmetic (:func:`certified_sign`).
         """
-        expr = sp.sympify(expr)
+        expr = basic(expr)
         if expr.is_Number:
             return 0 if expr.is_zero else (1 if expr.is_positive else -1)
         restored = self.restore(expr)
@@ -144,7 +144,7 @@ class Constants:
         sign = self.sign(expr)
         if sign is not None:
             return sign != 0
-        restored = self.restore(sp.sympify(expr))
+        restored = self.restore(basic(expr))
         if restored.free_symbols or not restored.has(sp.I):
             return None
         re, im = sp.expand_complex(restored).as_real_imag()
@@ -223,7 +223,7 @@ def abstract_constants(exprs, variables=frozenset()):
     >>> [str(v) for v in c.values.values()], c.restore(e)
     (['exp(-1/2)'], z**2 - z*exp(-1/2) + exp(-1))
     """
-    exprs = [sp.sympify(e) for e in exprs]
+    exprs = [basic(e) for e in exprs]
     consts = Constants()
     exponents = []
     for e in exprs:
@@ -354,7 +354,7 @@ def certified_sign(expr) -> int | None:
     >>> certified_sign(sp.cos(1)**2 + sp.sin(1)**2 - 1)
     0
     """
-    expr = sp.sympify(expr)
+    expr = basic(expr)
     if expr.is_zero:
         return 0
     if expr.has(sp.I) or expr.free_symbols:

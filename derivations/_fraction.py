@@ -13,6 +13,8 @@ from dataclasses import dataclass
 
 import sympy as sp
 
+from ._checks import basic
+
 __all__ = ["Fraction", "split_fraction"]
 
 
@@ -52,7 +54,7 @@ class Fraction:
         """Substitute values for parameters and split afresh (factors may change)."""
         num = self.numerator.as_expr().subs(mapping)
         den = sp.Mul(*(f.as_expr().subs(mapping) ** m for f, m in self.factors))
-        return split_fraction(num, den * sp.sympify(self.lead).subs(mapping), self.var)
+        return split_fraction(num, den * basic(self.lead).subs(mapping), self.var)
 
     def times(self, expr) -> Fraction:
         """This fraction times a rational function ``expr`` of ``var`` (factors kept)."""
@@ -74,7 +76,7 @@ def _factor_list(expr, var):
     except TypeError:
         pass
     coeff, factors = sp.Integer(1), []
-    for arg in sp.Mul.make_args(sp.sympify(expr)):
+    for arg in sp.Mul.make_args(basic(expr)):
         base, power = arg.as_base_exp()
         if not (power.is_Integer and power > 0) or not base.has(var):
             coeff *= arg

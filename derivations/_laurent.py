@@ -24,6 +24,8 @@ from __future__ import annotations
 
 import sympy as sp
 
+from ._checks import basic
+
 __all__ = ["local_coefficients"]
 
 
@@ -126,7 +128,7 @@ def local_coefficients(
         return _unreduced(numerator, lead, factors, index, P)
     modulus = sp.Poly(q.as_expr().subs(q.gen, P), P, domain=field)
     num = _taylor_at(numerator.set_domain(field), P, m, modulus, field)
-    den = [sp.Poly(sp.sympify(lead), P, domain=field)] + [sp.Poly(0, P, domain=field)] * (m - 1)
+    den = [sp.Poly(basic(lead), P, domain=field)] + [sp.Poly(0, P, domain=field)] * (m - 1)
     for j, (f, mult) in enumerate(factors):
         if j == index:
             continue

@@ -28,7 +28,7 @@ from collections.abc import Callable, Sequence
 
 import sympy as sp
 
-from ._checks import shorten
+from ._checks import basic, shorten
 from ._poles import root_structures
 from ._root_separation import certified_simple_roots
 from .errors import InvalidArgumentError
@@ -78,7 +78,7 @@ def _critical_polynomials(fraction, consts) -> list[sp.Expr]:
             critical.append(sp.resultant(f.as_expr(), h.as_expr(), var))
     pieces: list[sp.Expr] = []
     for c in critical:
-        c = sp.fraction(sp.together(sp.sympify(c)))[0]
+        c = sp.fraction(sp.together(basic(c)))[0]
         if not c.free_symbols:
             continue
         for piece, _ in sp.factor_list(c)[1]:

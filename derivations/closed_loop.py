@@ -12,7 +12,7 @@ import sympy as sp
 from . import _checks
 from ._constants import abstract_constants
 from ._fraction import split_fraction
-from .errors import InvalidArgumentError
+from .errors import IllPosedLoopError, InvalidArgumentError
 
 __all__ = ["closed_loop", "characteristic_polynomial", "difference_equation"]
 
@@ -25,8 +25,7 @@ def _loop_parts(C, G, z):
     ``exp`` atoms, which rescales by such factors as ``180 e^{26/5}``).
     """
     z = _checks.as_symbol(z, "z")
-    C = _checks.exact(C, "C")
-    G = _checks.exact(G, "G")
+    C, G = _checks.transfer_functions(z, C=C, G=G)  # expressions, python-control, (num, den)
     (Ca, Ga), consts = abstract_constants([C, G], variables={z})
     num, den = (sp.Mul(*parts) for parts in zip(*(sp.fraction(sp.together(e)) for e in (Ca, Ga))))
     if not (num.is_polynomial(z) and den.is_polynomial(z)):
@@ -35,6 +34,11 @@ def _loop_parts(C, G, z):
     if fraction.numerator.is_zero:
         raise InvalidArgumentError("the loop gain C*G is zero: there is no feedback loop")
     denominator = sp.Poly(sp.expand(fraction.denominator_expr()), z)
+    if sp.expand(consts.restore(denominator.as_expr() + fraction.numerator.as_expr())) == 0:
+        raise IllPosedLoopError(
+            f"the loop is ill-posed: 1 + C*G = 1 + ({C})*({G}) is identically zero "
+            "(no closed loop exists)"
+        )
     return z, fraction.numerator, denominator, consts
 
 
@@ -112,7 +116,7 @@ def difference_equation(H, z, k, y=sp.Function("y"), u=sp.Function("u")):
     """
     z = _checks.as_symbol(z, "z")
     k = _checks.as_symbol(k, "k")
-    num, den = _checks.as_rational_function(_checks.exact(H, "H"), z, "H")
+    num, den = _checks.as_rational_function(_checks.transfer_function(H, z, "H"), z, "H")
     if num.degree() > den.degree():
         raise InvalidArgumentError(
             f"H = {H} is improper: the difference equation would not be causal"

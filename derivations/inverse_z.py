@@ -138,7 +138,7 @@ def has_complex_coefficients(fraction) -> bool:
     """True if a coefficient is not real (holds I, or a constant that is not real)."""
     polys = [fraction.numerator] + [f for f, _ in fraction.factors]
     return any(p.domain.is_ZZ_I or p.domain.is_QQ_I or p.has(sp.I) for p in polys) or bool(
-        sp.sympify(fraction.lead).has(sp.I)
+        _checks.basic(fraction.lead).has(sp.I)
     )
 
 
@@ -210,7 +210,7 @@ def inverse_z(F, z, k, form="auto"):
     k = _checks.as_symbol(k, "k")
     if k == z:
         raise InvalidArgumentError(f"k must be a symbol other than z = {z}")
-    F = _checks.exact(F, "F")
+    F = _checks.transfer_function(F, z, "F")
     if form not in FORMS:
         raise InvalidArgumentError(
             f"form must be one of {', '.join(map(repr, FORMS))}, got {form!r}"

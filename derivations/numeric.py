@@ -21,7 +21,7 @@ import mpmath
 import sympy as sp
 
 from . import _checks
-from .errors import InvalidArgumentError
+from .errors import InvalidArgumentError, InvalidTypeError
 
 __all__ = ["evaluate_sequence"]
 
@@ -53,10 +53,11 @@ def evaluate_sequence(f, k, samples, dps: int = 30, subs: dict | None = None) ->
         The sample index.
     samples : iterable of int
     dps : int
-        Significant decimal digits of the result.
+        Significant decimal digits of the result (1 to 10000).
     subs : dict, optional
-        Values for the other symbols (parameters); after substitution ``f``
-        must depend on ``k`` only.
+        Values for the other symbols (parameters), keyed by the symbols
+        themselves; after substitution ``f`` must depend on ``k`` only.
+        Strings are refused, never evaluated (as keys and as values).
 
     Returns
     -------
@@ -73,21 +74,16 @@ def evaluate_sequence(f, k, samples, dps: int = 30, subs: dict | None = None) ->
     ['0.100000000000', '0.200000000000', '0.300000000000', '0.390000000000']
     """
     k = _checks.as_symbol(k, "k")
-    if not isinstance(dps, int) or isinstance(dps, bool) or not 1 <= dps <= 10_000:
-        raise InvalidArgumentError(
-            f"dps must be an integer number of digits from 1 to 10000, got {dps!r}"
-        )
-    f = sp.sympify(f)
+    dps = _checks.check_dps(dps)
+    f = _checks.as_expr(f, "f")  # never a string: sympify would run it as code
+    subs = _checks.substitutions(subs)
+    samples = _sample_indices(samples)
     if subs:
-        f = f.xreplace({sp.sympify(a): sp.sympify(b) for a, b in subs.items()})
+        f = f.xreplace(subs)
         f = _collapse(f)
-    placeholders, sums = {}, []
+    placeholders = {}
     for node in f.atoms(sp.RootSum):
-        sym = sp.Dummy("R")
-        placeholders[node] = sym
-        var = node.fun.variables[0]
-        body = sp.lambdify((var, k), node.fun.expr, modules="mpmath")
-        sums.append((sym, node.poly, body))
+        placeholders[node] = sp.Dummy("R")
     outer = f.xreplace(placeholders)
     others = outer.free_symbols - {k} - set(placeholders.values())
     for node in placeholders:
@@ -98,11 +94,15 @@ def evaluate_sequence(f, k, samples, dps: int = 30, subs: dict | None = None) ->
         raise InvalidArgumentError(
             f"f depends on {', '.join(sorted(map(str, others)))} besides {k}; give their values in subs"
         )
+    sums = []  # lambdify only now: every symbol left is an argument (no name printed as code)
+    for node, sym in placeholders.items():
+        var = node.fun.variables[0]
+        body = sp.lambdify((var, k), node.fun.expr, modules="mpmath")
+        sums.append((sym, node.poly, body))
     out = []
     with mpmath.workdps(dps + _GUARD):
         roots = {sym: _roots(poly, dps) for sym, poly, _ in sums}
         for n in samples:
-            n = int(n)
             values, scale = {}, mpmath.mpf(1)
             for sym, _, body in sums:
                 terms = [body(r, n) for r in roots[sym]]
@@ -117,6 +117,20 @@ def evaluate_sequence(f, k, samples, dps: int = 30, subs: dict | None = None) ->
             if abs(number) <= tiny:
                 number = sp.Float(0)  # zero to this precision (the terms cancel)
             out.append(sp.N(number, dps))
+    return out
+
+
+def _sample_indices(samples) -> list[int]:
+    """The sample indices: integers, at most MAX_SAMPLES of them (never strings)."""
+    if isinstance(samples, (str, bytes)) or not hasattr(samples, "__iter__"):
+        raise InvalidTypeError(
+            f"samples must be an iterable of integers (e.g. range(10)), got {type(samples).__name__}"
+        )
+    out = []
+    for i, n in enumerate(samples):
+        if len(out) >= _checks.MAX_SAMPLES:
+            raise InvalidArgumentError(f"samples holds more than {_checks.MAX_SAMPLES} indices")
+        out.append(_checks.check_count(n, f"samples[{i}]", maximum=10**18))
     return out
 
 

@@ -23,6 +23,6 @@ def step_response(H, z, k, r=1, form="auto"):
     """
     z = _checks.as_symbol(z, "z")
     r = _checks.exact(r, "r")
-    H = _checks.exact(H, "H")
+    H = _checks.transfer_function(H, z, "H")
     _checks.check_contains(H, z, "H")
     return inverse_z(H * r * z / (z - 1), z, k, form=form)

@@ -21,7 +21,7 @@ from __future__ import annotations
 import sympy as sp
 
 from . import _checks
-from ._checks import shorten
+from ._checks import basic, shorten
 from ._constants import abstract_constants
 from ._fraction import split_fraction
 from ._laurent import local_coefficients
@@ -79,7 +79,7 @@ def _split_delay(G: sp.Expr, s: sp.Symbol, T: sp.Expr) -> tuple[sp.Expr, int]:
 
 def _to_poly(expr, gens, J, domain) -> sp.Poly:
     """``expr`` as a polynomial in ``gens`` over ``domain``, with ``I`` written as the generator J."""
-    return sp.Poly(sp.sympify(expr).xreplace({sp.I: J}), *gens, domain=domain)
+    return sp.Poly(basic(expr).xreplace({sp.I: J}), *gens, domain=domain)
 
 
 def _reduce_i(p: sp.Poly, i_squared: sp.Poly) -> sp.Poly:
@@ -143,8 +143,8 @@ def _zoh_strictly_proper(fraction, roots, z, T, consts):
     symbols = set()
     for a, value, _, _ in items:
         for e in [*a, value]:
-            symbols |= sp.sympify(e).free_symbols
-    symbols |= sp.sympify(T).free_symbols
+            symbols |= basic(e).free_symbols
+    symbols |= basic(T).free_symbols
     symbols -= {z}
     # generators are ring variables (fast); parameters live in the coefficient
     # field, since residues divide by them -- and so do generators if they must
@@ -336,7 +336,12 @@ def zoh_discretize(G, s, z, T, delay=0):
     z = _checks.as_symbol(z, "z")
     T = _checks.check_period(_checks.exact(T, "T"))
     delay = _checks.check_delay(delay)
-    G = _checks.exact(G, "G")
+    if z == s:
+        raise InvalidArgumentError(
+            f"z and s are the same symbol {s}: the plant's variable and the pulse "
+            "transfer function's must differ"
+        )
+    G = _checks.transfer_function(G, s, "G", continuous=True)
     if z in G.free_symbols:
         raise InvalidArgumentError(f"G = {G} contains {z}; it must be a function of {s} only")
     _checks.check_contains(G, s, "G")

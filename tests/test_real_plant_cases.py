@@ -189,7 +189,7 @@ def test_python_control_round_trip():
     H = sp.Rational(1, 2) / (z**2 - z + sp.Rational(1, 2))
     sys = to_control(H, z, 0.1, name="loop")
     assert sys.dt == 0.1 and sys.name == "loop"
-    assert sp.simplify(from_control(sys, z) - H) == 0
+    assert sp.simplify(from_control(sys, z).expr - H) == 0
 
 
 def test_strings_are_never_evaluated():

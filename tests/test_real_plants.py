@@ -575,19 +575,19 @@ def test_control_round_trip_of_decimal_coefficients(num, den, Tv):
     )
     system = to_control(H_float, z, float(Tv))
     assert system.dt == float(Tv)
-    back = from_control(system, z)
+    back = from_control(system, z).expr
     assert not back.has(sp.Float)
     assert sp.simplify(back - H_exact) == 0
     if all(sp.Rational(float(c)) == sp.Rational(c) for c in num + den):
         assert sp.simplify(back - H_float) == 0  # binary fractions: the floats are exact
-    assert from_control(to_control(H_exact, z, sp.Rational(Tv)), z).equals(H_exact)
+    assert from_control(to_control(H_exact, z, sp.Rational(Tv)), z).expr.equals(H_exact)
 
 
 def test_control_round_trip_of_the_example():
     H = 0.5 / (z**2 - z + 0.5)
     system = to_control(H, z, 0.1)
     assert system.dt == 0.1
-    back = from_control(system, z)
+    back = from_control(system, z).expr
     assert sp.simplify(back - H) == 0
     assert sp.simplify(back - R(1, 2) / (z**2 - z + R(1, 2))) == 0
 

@@ -1,0 +1,131 @@
+"""The one door for user values (issue 23): no string is ever evaluated as code.
+
+``derivations/_checks.py`` is the only module that turns values into SymPy
+objects, and it does so strictly.  The source of every other module is read
+with :mod:`ast` for the calls that would evaluate a string (``sympify``,
+``S(...)``, ``parse_expr``, ``eval``, ``exec``); and the public functions
+that took strings into ``sympify`` are fed a string that would create a
+file if it ran.
+"""
+
+import ast
+from pathlib import Path
+
+import pytest
+import sympy as sp
+from conftest import T, g, k, z
+
+from derivations import InvalidTypeError, evaluate_sequence
+
+PACKAGE = Path(__file__).resolve().parents[1] / "derivations"
+DOOR = PACKAGE / "_checks.py"
+#: callables that evaluate a string as code (sympify's non-strict path does)
+FORBIDDEN = {"sympify", "S", "parse_expr", "parse_latex", "sympify_method_args"}
+#: builtins that run a string (``Poly.eval`` is a method, not these)
+BUILTINS = {"eval", "exec", "compile"}
+PAYLOAD = "__import__('pathlib').Path('PWNED').touch()"
+
+
+def _forbidden_uses(path: Path) -> list[str]:
+    found = []
+    for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"), str(path))):
+        if isinstance(node, ast.Call):
+            func = node.func
+            name = func.attr if isinstance(func, ast.Attribute) else getattr(func, "id", None)
+            if name in FORBIDDEN or (isinstance(func, ast.Name) and name in BUILTINS):
+                found.append(f"{path.relative_to(PACKAGE.parent)}:{node.lineno}: {name}(...)")
+        elif isinstance(node, ast.ImportFrom) and node.module and node.module.startswith("sympy"):
+            for alias in node.names:
+                if alias.name in FORBIDDEN or alias.name == "_sympify":
+                    found.append(
+                        f"{path.relative_to(PACKAGE.parent)}:{node.lineno}: import {alias.name}"
+                    )
+    return found
+
+
+def test_no_module_but_the_door_converts_with_sympify():
+    offenders = [
+        use
+        for path in sorted(PACKAGE.rglob("*.py"))
+        if path != DOOR
+        for use in _forbidden_uses(path)
+    ]
+    assert offenders == [], "convert through derivations._checks instead:\n" + "\n".join(offenders)
+
+
+def test_the_scan_finds_what_it_looks_for(tmp_path):
+    sample = tmp_path / "sample.py"
+    sample.write_text(
+        "import sympy as sp\nfrom sympy import sympify\nsp.sympify(x)\nsp.S(x)\neval(y)\nsp.S.One\n"
+    )
+    assert [u.rsplit(": ", 1)[1] for u in _forbidden_uses_in(sample, tmp_path)] == [
+        "import sympify",
+        "sympify(...)",
+        "S(...)",
+        "eval(...)",
+    ]
+
+
+def _forbidden_uses_in(path: Path, root: Path) -> list[str]:
+    global PACKAGE
+    saved, PACKAGE = PACKAGE, root / "pkg"
+    try:
+        return sorted(_forbidden_uses(path), key=lambda u: int(u.split(":")[1]))
+    finally:
+        PACKAGE = saved
+
+
+def test_the_door_itself_sympifies_only_strictly():
+    text = DOOR.read_text(encoding="utf-8")
+    assert "sympify(" not in text.replace("_sympify(", "")
+
+
+@pytest.mark.parametrize(
+    "call, message",
+    [
+        (lambda: evaluate_sequence(PAYLOAD, k, range(2)), "f must be .*not the string"),
+        (lambda: evaluate_sequence(k, k, range(2), subs={PAYLOAD: 1}), "subs key .* is a string"),
+        (lambda: evaluate_sequence(g * k, k, range(2), subs={g: PAYLOAD}), r"subs\[g\] .*string"),
+        (lambda: evaluate_sequence(k, k, [PAYLOAD]), r"samples\[0\] must be an integer"),
+    ],
+)
+def test_evaluate_sequence_runs_no_string(call, message, tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    with pytest.raises(InvalidTypeError, match=message):
+        call()
+    assert not (tmp_path / "PWNED").exists()
+
+
+@pytest.mark.parametrize(
+    "kwargs, message",
+    [
+        (dict(subs={PAYLOAD: 1}), "subs key .* is a string"),
+        (dict(subs={g: PAYLOAD}), r"subs\[g\] .*string"),
+        (dict(H=PAYLOAD), "H must be .*not the string"),
+        (dict(T=PAYLOAD), "T must be .*not the string"),
+        (dict(H=([PAYLOAD], [1, -1])), r"H numerator\[0\] is the string"),
+    ],
+)
+def test_to_control_runs_no_string(kwargs, message, tmp_path, monkeypatch):
+    pytest.importorskip("control")
+    from derivations import to_control
+
+    monkeypatch.chdir(tmp_path)
+    args = dict(H=g * T / (z**2 - z + g * T), z=z, T=0.1, subs={g: 1, T: sp.Rational(1, 10)})
+    args.update(kwargs)
+    with pytest.raises(InvalidTypeError, match=message):
+        to_control(**args)
+    assert not (tmp_path / "PWNED").exists()
+
+
+def test_a_symbol_named_like_code_is_never_run(tmp_path, monkeypatch):
+    """lambdify prints symbol names as code: only arguments may be left when it runs."""
+    monkeypatch.chdir(tmp_path)
+    evil = sp.Symbol(PAYLOAD)
+    f = sp.RootSum(
+        sp.Poly(sp.Symbol("r") ** 2 - sp.Rational(1, 4), sp.Symbol("r")),
+        sp.Lambda(sp.Symbol("r"), evil * sp.Symbol("r") ** k),
+    )
+    with pytest.raises(ValueError, match="give their values in subs"):
+        evaluate_sequence(f, k, range(3))
+    assert not (tmp_path / "PWNED").exists()
