@@ -103,8 +103,10 @@ def hurwitz_minors(poly, w):
 def hurwitz_conditions(poly, w):
     """Hurwitz conditions as relationals: every coefficient and minor positive.
 
-    Assumes the leading coefficient is positive (it is included as a
-    condition).
+    The conditions are those of ``a_0 > 0``: a polynomial whose leading
+    coefficient is known to be negative is first multiplied by -1 (same
+    roots).  When the sign of ``a_0`` is unknown the conditions include
+    ``a_0 > 0`` and so describe that case only.
 
     Examples
     --------
@@ -112,6 +114,11 @@ def hurwitz_conditions(poly, w):
     >>> w = sp.Symbol('w'); x = sp.Symbol('x', positive=True)
     >>> hurwitz_conditions(x*w**2 + (2 - 2*x)*w + 2 + x, w)
     [True, x < 1, True, -2*(x - 1) > 0, -2*(x - 1)*(x + 2) > 0]
+    >>> hurwitz_conditions(-w**2 - 3*w - 2, w)   # normalised: a_0 = -1 < 0
+    [True, True, True, True, True]
     """
-    a = _coefficients(poly, w)
-    return [sp.simplify(c > 0) for c in a] + [d > 0 for d in hurwitz_minors(poly, w)]
+    p = _checks.as_polynomial(_checks.exact(poly, "poly"), w, "poly")
+    if p.LC().is_negative:
+        p = -p  # the same roots; the Hurwitz conditions are stated for a_0 > 0
+    a = p.all_coeffs()
+    return [sp.simplify(c > 0) for c in a] + [d > 0 for d in hurwitz_minors(p.as_expr(), w)]

@@ -408,9 +408,12 @@ def stable_interval(poly, z, param):
 
     Raises
     ------
-    ValueError
+    InvalidArgumentError
         If ``poly`` is not a polynomial in ``z`` and ``param``, or other symbols
-        enter otherwise than through ``param * M``.
+        enter otherwise than through ``param * M``; or if ``param`` is
+        declared integer (the set is over the reals: intersect it with
+        ``sp.S.Integers`` yourself, e.g. ``stable_interval(...).intersect(
+        sp.S.Integers)`` for a numeric set).
 
     Notes
     -----
@@ -432,6 +435,12 @@ def stable_interval(poly, z, param):
     param = _checks.as_symbol(param, "param")
     if param == z:
         raise InvalidArgumentError(f"param must be a symbol other than z = {z}")
+    if param.is_integer:
+        raise InvalidArgumentError(
+            f"param {param} is declared integer, but the stable set is computed over the "
+            f"reals: declare {param} without integer=True and intersect the result with "
+            "sp.S.Integers"
+        )
     P = _checks.exact(poly, "poly")
     _checks.as_polynomial(P, z, "poly")  # validates only: Poly rewrites exp coefficients
     P = sp.expand(P)  # (exp(-1/10) as exp(1/10)^-1 ...), which multiplies the generators

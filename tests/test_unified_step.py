@@ -94,7 +94,7 @@ def test_report_loop_polar_matches_the_poles():
         (lambda: continuous_equivalent(0, 0.1), ValueError, "z = 0"),
         (lambda: continuous_equivalent(0.5, -1), ValueError, "T must be positive"),
         (lambda: unified_step_values(-1, 3), ValueError, "x = gT must be a positive"),
-        (lambda: unified_step_values(0.3, -1), TypeError, "n must be"),
+        (lambda: unified_step_values(0.3, -1), ValueError, "n must be an integer from 0"),
         (lambda: unified_step("x", k), TypeError, "string"),
         (lambda: unified_step_differences("g", T, k), TypeError, "g must be a SymPy Symbol"),
         (lambda: damping_and_natural_frequency("0.5", 0.1), TypeError, "pole must be a number"),

@@ -20,13 +20,20 @@ from __future__ import annotations
 import numpy as np
 import sympy as sp
 
+from .._checks import optional_import
+
 __all__ = ["setup", "table", "PRINT_COLUMNS"]
 
 PRINT_COLUMNS = 100
 
 
 def setup() -> None:
-    """Printing and figure settings for a notebook; call it in the first cell."""
+    """Printing and figure settings for a notebook; call it in the first cell.
+
+    Needs IPython (``pip install 'servo-z[notebook]'``): without it
+    :class:`~derivations.errors.MissingDependencyError` names that extra.
+    """
+    ipython = _ipython()  # before any setting changes
     sp.init_printing(use_latex="mathjax", num_columns=PRINT_COLUMNS)
     np.set_printoptions(precision=6, suppress=True, linewidth=PRINT_COLUMNS)
     import matplotlib  # noqa: PLC0415
@@ -38,11 +45,7 @@ def setup() -> None:
     matplotlib.rcParams.update(
         {"figure.dpi": 100, "savefig.dpi": 200, "figure.max_open_warning": 0}
     )
-    try:
-        from IPython import get_ipython  # noqa: PLC0415
-    except ImportError:  # pragma: no cover
-        return
-    ip = get_ipython()
+    ip = ipython.get_ipython()
     if ip is not None:
         ip.run_line_magic("matplotlib", "inline")
         ip.run_line_magic("config", "InlineBackend.figure_formats = ['retina']")
@@ -55,6 +58,11 @@ def setup() -> None:
         install_png_formatter(ip, bbox_inches="tight", metadata={"Software": None})
 
 
+def _ipython():
+    """IPython, or MissingDependencyError naming the ``notebook`` extra."""
+    return optional_import("IPython", "notebook", "the notebook helpers")
+
+
 def _cell(value) -> str:
     if isinstance(value, sp.Basic):
         return f"${sp.latex(value)}$"
@@ -63,8 +71,7 @@ def _cell(value) -> str:
 
 def table(headers, rows):
     """A Markdown table (IPython ``Markdown``); SymPy cells become inline math."""
-    from IPython.display import Markdown  # noqa: PLC0415
-
+    Markdown = optional_import("IPython.display", "notebook", "table").Markdown
     lines = ["| " + " | ".join(map(str, headers)) + " |", "|" + "---|" * len(headers)]
     lines += ["| " + " | ".join(_cell(c) for c in row) + " |" for row in rows]
     return Markdown("\n".join(lines))

@@ -34,6 +34,9 @@ def report_characteristic_polynomial(d, z, g, T):
     T*g + z**2 - z
     """
     d = _checks.check_delay(d, "d")
+    z = _checks.as_symbol(z, "z")
+    g = _checks.exact(g, "g")
+    T = _checks.check_period(_checks.exact(T, "T"))
     return sp.expand(z**d * (z - 1) + g * T)
 
 

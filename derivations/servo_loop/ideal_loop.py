@@ -28,8 +28,8 @@ import math
 
 import numpy as np
 
-from .._checks import check_delay
-from ..errors import InvalidArgumentError
+from .._checks import MAX_SAMPLES, check_count, check_delay, finite_real
+from ..errors import InvalidArgumentError, InvalidTypeError
 from ..metrics import step_metrics
 
 __all__ = ["loop_poles", "spectral_radius", "ideal_step", "metrics_against_gain"]
@@ -43,12 +43,20 @@ def loop_poles(x: float, delay: int = 1) -> np.ndarray:
     >>> loop_poles(0.7, delay=0), loop_poles(1.5, delay=0)
     (array([0.3]), array([-0.5]))
     """
+    x = finite_real(x, "x")
     d = check_delay(delay)
     coeffs = np.zeros(d + 2)
     coeffs[0] = 1.0
     coeffs[1] -= 1.0
     coeffs[-1] += x  # for d = 0 the constant term is -1 + x (the same entry)
-    return np.roots(coeffs)
+    with np.errstate(all="ignore"):
+        roots = np.roots(coeffs)
+    if not np.all(np.isfinite(roots)):
+        raise InvalidArgumentError(
+            f"x = {x:g} is too large for the poles in float64 (they overflow); use "
+            "stable_interval or sympy for such gains"
+        )
+    return roots
 
 
 def spectral_radius(x: float, delay: int = 1) -> float:
@@ -60,15 +68,25 @@ def ideal_step(x: float, n: int, delay: int = 1, r: float = 1.0) -> np.ndarray:
     """``θ(0..n)`` of the unit-gain loop: ``θ(k+1) = θ(k) + x (r - θ(k-d))``, k >= d.
 
     This is the report's difference equation ``θ(k+2) = θ(k+1) - gT θ(k)
-    + gT r`` for d = 1, written as the loop computes it.
+    + gT r`` for d = 1, written as the loop computes it.  ``n`` is at most
+    :data:`~derivations._checks.MAX_SAMPLES`; an unstable loop whose response
+    overflows float64 within ``n`` samples is refused, not filled with inf.
     """
+    x = finite_real(x, "x")
+    r = finite_real(r, "r")
+    n = check_count(n, "n", maximum=MAX_SAMPLES)
     d = check_delay(delay)
-    if n < 0:
-        raise InvalidArgumentError(f"n must be >= 0, got {n}")
     y = np.zeros(n + 1)
-    for k in range(n):
-        e = r - y[k - d] if k >= d else 0.0  # nothing computed before k = d
-        y[k + 1] = y[k] + x * e
+    with np.errstate(all="ignore"):
+        for k in range(n):
+            e = r - y[k - d] if k >= d else 0.0  # nothing computed before k = d
+            y[k + 1] = y[k] + x * e
+    if not np.all(np.isfinite(y)):
+        first = int(np.argmin(np.isfinite(y)))
+        raise InvalidArgumentError(
+            f"the response overflows float64 at sample {first} (x = {x:g}, the loop is "
+            f"unstable): ask for fewer samples than n = {n}"
+        )
     return y
 
 
@@ -78,7 +96,12 @@ def metrics_against_gain(xs, n: int = 400, delay: int = 1, band: float = 0.05) -
     Returns a dict of arrays (NaN where the response did not settle or rise
     within ``n`` samples) plus the spectral radius.
     """
-    xs = np.asarray(xs, dtype=float)
+    if isinstance(xs, (str, bytes)) or not hasattr(xs, "__iter__"):
+        raise InvalidTypeError(f"xs must be a sequence of numbers, got {type(xs).__name__}")
+    xs = np.array([finite_real(x, f"xs[{i}]") for i, x in enumerate(xs)], dtype=float)
+    if len(xs) > MAX_SAMPLES:
+        raise InvalidArgumentError(f"xs holds {len(xs)} values, beyond the limit of {MAX_SAMPLES}")
+    n = check_count(n, "n", minimum=1, maximum=MAX_SAMPLES)
     out = {k: np.full(len(xs), math.nan) for k in ("rise", "settling", "overshoot", "radius")}
     k = np.arange(n + 1)
     for i, x in enumerate(xs):

@@ -116,12 +116,22 @@ def settling_samples_bound(x, band: float = 0.05) -> float:
     if x >= 1:
         return math.inf
     if x > 0.25:
-        rho, phi = report_loop_polar(x)
-        return max(0.0, math.log(band * math.sin(phi.real)) / math.log(rho))
-    if x < 0.25:
-        q = math.sqrt(1 - 4 * x)
-        p1, p2 = (1 + q) / 2, (1 - q) / 2
-        return max(0.0, math.log(band * (p1 - p2)) / math.log(p1) - 1)
+        # sin φ = sqrt(1 - 1/(4x)), written so that it stays > 0 just above x = 1/4
+        sin_phi = math.sqrt(4 * x - 1) / (2 * math.sqrt(x))
+        bound = math.log(band * sin_phi) / math.log(math.sqrt(x))
+    elif x < 0.25:
+        q = math.sqrt(1 - 4 * x)  # p1 - p2
+        p2 = 2 * x / (1 + q)  # (1 - q)/2 without cancellation
+        bound = math.log(band * q) / math.log1p(-p2) - 1  # log p1 = log(1 - p2)
+    else:
+        bound = None
+    if bound is not None:
+        if not math.isfinite(bound):
+            raise InvalidArgumentError(
+                f"x = gT = {x:g} is so small that the settling bound exceeds float64 "
+                "(the poles are at 1 to double precision)"
+            )
+        return max(0.0, bound)
     k = 0
     while (k + 1) / 2**k > band:  # the double pole: (k + 1)/2^k decreases for k >= 1
         k += 1

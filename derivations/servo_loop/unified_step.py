@@ -20,6 +20,8 @@ and §4-2 (the damped sinusoid ``ρ^k sin(kφ + θ)``).
 
 from __future__ import annotations
 
+import sys as _sys
+
 import mpmath
 import sympy as sp
 
@@ -64,18 +66,35 @@ def unified_step_values(x, n: int, r=1, dps: int = 30) -> list[float]:
     x = _checks.exact(x, "x")
     if not (x.is_number and x.is_positive):
         raise InvalidArgumentError(f"x = gT must be a positive number, got {x}")
-    if not isinstance(n, int) or isinstance(n, bool) or n < 0:
+    if not isinstance(n, int) or isinstance(n, bool):
         raise InvalidTypeError(f"n must be a non-negative integer, got {n!r}")
+    n = _checks.check_count(n, "n")
+    dps = _checks.check_dps(dps)
     r_value = _checks.finite_real(r, "r")
-    with mpmath.workdps(dps):
-        xm = mpmath.mpf(sp.N(x, dps + 5))
+    # 1 - ρ^j U_j cancels: for x far from 1 it loses about |log10 x| digits
+    # (φ near π/2 for a large x, ρ^j tiny against U_j huge for a small x)
+    magnitude = abs(int(mpmath.log10(mpmath.mpf(sp.N(x, 20)))))
+    if magnitude > _checks.MAX_DPS:
+        raise InvalidArgumentError(
+            f"x = {sp.N(x, 6)} is beyond 10^±{_checks.MAX_DPS}: out of numeric reach"
+        )
+    with mpmath.workdps(dps + magnitude + 10):
+        xm = mpmath.mpf(sp.N(x, dps + magnitude + 15))
         rho = mpmath.sqrt(xm)
         if x == sp.Rational(1, 4):
             ratio = [mpmath.mpf(j + 1) for j in range(n)]
         else:
             phi = mpmath.acos(mpmath.mpc(1) / (2 * rho))
             ratio = [mpmath.sin((j + 1) * phi) / mpmath.sin(phi) for j in range(n)]
-        return [float(r_value * (1 - mpmath.re(rho**j * u))) for j, u in enumerate(ratio)]
+        values = [r_value * (1 - mpmath.re(rho**j * u)) for j, u in enumerate(ratio)]
+        biggest = mpmath.mpf(_sys.float_info.max)
+        for j, v in enumerate(values):
+            if abs(v) > biggest:
+                raise InvalidArgumentError(
+                    f"θ({j}) overflows float64 (x = {sp.N(x, 6)} is an unstable loop): "
+                    f"ask for fewer samples than n = {n}"
+                )
+        return [float(v) for v in values]
 
 
 def unified_step_differences(g, T, k) -> dict[str, sp.Expr]:
