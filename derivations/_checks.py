@@ -429,6 +429,22 @@ def substitutions(subs, name: str = "subs") -> dict:
     return checked
 
 
+def namesake_hint(left, subs: dict) -> str:
+    """A hint when a symbol left over has the name of a ``subs`` key with other assumptions.
+
+    >>> namesake_hint({sp.Symbol('g', positive=True)}, {sp.Symbol('g'): 1})
+    ' (subs has a key named g, but it is another symbol: its assumptions differ; use the very symbol of the expression)'
+    """
+    names = {getattr(key, "name", None) for key in subs}
+    clashes = sorted(s.name for s in left if s.name in names)
+    if not clashes:
+        return ""
+    return (
+        f" (subs has a key named {', '.join(clashes)}, but it is another symbol: its "
+        "assumptions differ; use the very symbol of the expression)"
+    )
+
+
 # -- optional dependencies --------------------------------------------------------
 
 
@@ -539,7 +555,7 @@ def _from_python_control(value, var, name, continuous):
 
 def _from_sympy_control(value, var, name):
     """``(num, den)`` expressions of a SISO ``sympy.physics.control`` transfer function."""
-    from sympy.physics import control as spc  # noqa: PLC0415  (only when one is passed)
+    from sympy.physics.control import lti as spc  # noqa: PLC0415  (only when one is passed)
 
     if isinstance(value, spc.SISOLinearTimeInvariant) and not isinstance(
         value, spc.TransferFunction

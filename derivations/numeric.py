@@ -93,6 +93,7 @@ def evaluate_sequence(f, k, samples, dps: int = 30, subs: dict | None = None) ->
     if others:
         raise InvalidArgumentError(
             f"f depends on {', '.join(sorted(map(str, others)))} besides {k}; give their values in subs"
+            + _checks.namesake_hint(others, subs)
         )
     sums = []  # lambdify only now: every symbol left is an argument (no name printed as code)
     for node, sym in placeholders.items():

@@ -116,7 +116,7 @@ def to_control(H, z, T, subs=None, name=None):
     if free:
         raise InvalidArgumentError(
             f"H depends on {', '.join(sorted(map(str, free)))}: give their values in subs"
-            " (keyed by those very symbols, with their assumptions)"
+            + _checks.namesake_hint(free, subs)
         )
     _checks.check_finite(H, "H after subs")
     if not H.is_rational_function(z):

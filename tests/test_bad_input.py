@@ -318,3 +318,209 @@ def test_the_internal_certifiers_never_read_strings():
         certified_simple_roots(["1", "2", "1"])
     with pytest.raises(TypeError, match=r"coefficients\[0\].*not the string"):
         certified_polynomial_signs(["1"], [1])
+
+
+# ---------------------------------------------------------------------------
+# issue 23 (items 1 and 4) and issue 24 (item 1): the one door for user values
+# ---------------------------------------------------------------------------
+
+import sys  # noqa: E402
+
+import derivations.errors as errors  # noqa: E402
+from derivations import evaluate_sequence  # noqa: E402
+from derivations.servo_loop.delay import report_characteristic_polynomial  # noqa: E402
+from derivations.servo_loop.ideal_loop import (  # noqa: E402
+    ideal_step,
+    loop_poles,
+    metrics_against_gain,
+)
+from derivations.servo_loop.pole_behaviour import settling_samples_bound  # noqa: E402
+from derivations.servo_loop.unified_step import unified_step_values  # noqa: E402
+
+control = pytest.importorskip("control")
+spc = pytest.importorskip("sympy.physics.control")
+
+
+def _refused(call, error, message):
+    """The refusal is ours (a class of derivations.errors), names the cause, and is not deeper."""
+    with pytest.raises(error, match=message) as info:
+        call()
+    assert type(info.value).__module__ == "derivations.errors", type(info.value)
+    return info.value
+
+
+_loop = g * T / (z**2 - z + g * T)
+_numbers = {g: 1, T: sp.Rational(1, 10)}
+_IA, _IT = errors.InvalidArgumentError, errors.InvalidTypeError
+
+
+@pytest.mark.parametrize(
+    "call, error, message",
+    [
+        # evaluate_sequence: subs, dps, samples
+        (lambda: evaluate_sequence(k, k, range(3), subs=[(g, 1)]), _IT, "subs must be a dict"),
+        (lambda: evaluate_sequence(k, k, range(3), subs={1: 2}), _IT, "subs key 1 must be"),
+        (lambda: evaluate_sequence(g * k, k, range(3), subs={g: float("nan")}), _IA, r"subs\[g\]"),
+        (lambda: evaluate_sequence(k, k, range(3), dps=0), _IA, "dps must be"),
+        (lambda: evaluate_sequence(k, k, range(3), dps=10**6), _IA, "dps must be .* 10000"),
+        (lambda: evaluate_sequence(k, k, range(3), dps=True), _IA, "dps must be"),
+        (lambda: evaluate_sequence(k, k, 5), _IT, "samples must be an iterable"),
+        (lambda: evaluate_sequence(k, k, [1.5]), _IT, r"samples\[0\] must be an integer"),
+        (lambda: evaluate_sequence(k, k, [-1]), _IA, r"samples\[0\] must be an integer from 0"),
+        (lambda: evaluate_sequence(k, k, range(10**7)), _IA, "samples holds more than"),
+        (
+            lambda: evaluate_sequence(g * k, k, range(2), subs={sp.Symbol("g"): 1}),
+            _IA,
+            "key named g, but it is another symbol",
+        ),
+        # to_control: numbers float64 cannot hold
+        (lambda: _to_control(10**400 / (z - 1)), _IA, "numerator coefficient of z\\^0 .*overflows"),
+        (lambda: _to_control(sp.Rational(1, 10**400) / (z - half)), _IA, "underflows float64"),
+        (
+            lambda: _to_control(z**2 / (z**2 + sp.Rational(1, 10**400))),
+            _IA,
+            "denominator coefficient of z\\^0 .*under",
+        ),
+        (lambda: _to_control(sp.I / (z - 1)), _IA, "numerator coefficient .* is complex"),
+        (lambda: _to_control((1 + sp.I * z) / (z**2 - half)), _IA, "z\\^1 .* is complex"),
+        (lambda: _to_control(1 / (z - half), T=10**400), _IA, "T = .* overflows"),
+        (lambda: _to_control(1 / (z - half), T=g), _IA, "T = g must be a number"),
+        (lambda: _to_control(1 / (z - half), name=5), _IT, "name must be a str"),
+        (lambda: _to_control(_loop, subs="g=1"), _IT, "subs must be a dict"),
+        (lambda: _to_control(_loop, subs={sp.Symbol("g"): 1, T: 1}), _IA, "another symbol"),
+        # to_control: a python-control system as H
+        (lambda: _to_control(control.tf([1], [1, -0.5], 0.1), T=0.2), _IA, "dt = 1/10 .*T = 1/5"),
+        (lambda: _to_control(control.tf([1], [1, 1])), _IA, "H is a continuous-time"),
+        (lambda: _to_control(control.tf([1], [1, 1], True)), _IA, "unspecified sampling period"),
+        # closed_loop, characteristic_polynomial: ill-posed loops and neighbours' inputs
+        (lambda: closed_loop(-1, 1, z), errors.IllPosedLoopError, "ill-posed"),
+        (lambda: characteristic_polynomial(-1, 1, z), errors.IllPosedLoopError, "ill-posed"),
+        (lambda: closed_loop(1 - z, 1 / (z - 1), z), errors.IllPosedLoopError, "1 \\+ C\\*G"),
+        (
+            lambda: closed_loop(control.tf(2, 1, 0.2), control.tf([1], [1, -1], 0.1), z),
+            _IA,
+            "C is sampled with dt = 1/5 but G with dt = 1/10",
+        ),
+        (lambda: closed_loop(2, control.tf(1, [1, 1]), z), _IA, "G is a continuous-time"),
+        (lambda: closed_loop(([1], [0]), 1 / z, z), _IA, "C has a zero denominator"),
+        (lambda: closed_loop(([1, "2"], [1]), 1 / z, z), _IT, r"C numerator\[1\] is the string"),
+        (lambda: closed_loop(([z], [1, 1]), 1 / z, z), _IA, r"C numerator\[0\] = z contains z"),
+        (
+            lambda: closed_loop((np.ones((2, 2)), [1]), 1 / z, z),
+            _IA,
+            "C: the numerator must be a 1-D",
+        ),
+        (lambda: closed_loop(([], [1]), 1 / z, z), _IA, "C: the numerator has no coefficients"),
+        (lambda: closed_loop(([None], [1]), 1 / z, z), _IT, r"C numerator\[0\] must be a number"),
+        (lambda: closed_loop(([1], "z - 1"), 1 / z, z), _IT, "C must be a SymPy expression"),
+        (
+            lambda: closed_loop(control.ss([[0.5]], [[1]], [[1]], [[0]], 0.1), 1 / z, z),
+            _IT,
+            "C is a python-control StateSpace.*ss2tf",
+        ),
+        (
+            lambda: closed_loop(control.tf([[[1], [1]]], [[[1, 1], [1, 2]]], 0.1), 1 / z, z),
+            _IA,
+            "C must be SISO",
+        ),
+        # sympy.physics.control: the variable must match
+        (
+            lambda: step_response(spc.TransferFunction(1, s + 1, s), z, k),
+            _IA,
+            "H is a sympy .* in s, not in z",
+        ),
+        (
+            lambda: step_response(spc.TransferFunction(1, _zr - half, _zr), z, k),
+            _IA,
+            "assumptions differ",
+        ),
+        (
+            lambda: inverse_z(spc.TransferFunctionMatrix([[spc.TransferFunction(1, z, z)]]), z, k),
+            _IT,
+            "F is a sympy.physics.control TransferFunctionMatrix",
+        ),
+        # zoh_discretize
+        (lambda: zoh_discretize(1 / s, s, s, T), _IA, "z and s are the same symbol"),
+        (lambda: zoh_discretize(control.tf(1, [1, 0], 0.1), s, z, T), _IA, "G is a sampled"),
+        (lambda: zoh_discretize(1 / s, s, z, T, delay=10**9), _IA, "delay = 1000000000 .*limit"),
+        # stable_interval over an integer parameter
+        (lambda: stable_interval(z**2 - z + _n / 10, z, _n), _IA, "param n is declared integer"),
+        # the report's loop helpers: nan, extremes, runaway sizes
+        (lambda: loop_poles(float("nan")), _IA, "x must be a finite number"),
+        (lambda: loop_poles("0.3"), _IT, "x must be a number, not the string"),
+        (lambda: loop_poles(0.3, delay=10**6), _IA, "delay = 1000000 samples is beyond"),
+        (lambda: ideal_step(0.3, 10**9), _IA, "n must be an integer from 0 to 100000"),
+        (lambda: ideal_step(0.3, 3.5), _IT, "n must be an integer"),
+        (lambda: ideal_step(1e308, 5), _IA, "overflows float64 at sample 3"),
+        (lambda: ideal_step(float("nan"), 3), _IA, "x must be a finite number"),
+        (lambda: ideal_step(0.3, 3, r="1"), _IT, "r must be a number, not the string"),
+        (lambda: settling_samples_bound(1e-320), _IA, "x = gT = .* so small"),
+        (lambda: settling_samples_bound(float("nan")), _IA, "x must be a finite number"),
+        (lambda: unified_step_values(0.3, 5, dps=0), _IA, "dps must be"),
+        (lambda: unified_step_values(0.3, 10**9), _IA, "n must be an integer from 0"),
+        (lambda: unified_step_values(1e308, 5), _IA, "θ\\(3\\) overflows float64"),
+        (lambda: unified_step_values(float("inf"), 5), _IA, "x contains a non-finite"),
+        (lambda: metrics_against_gain(["0.3"]), _IT, r"xs\[0\] must be a number, not the string"),
+        (lambda: metrics_against_gain([0.3], n=10**9), _IA, "n must be an integer from 1"),
+        (lambda: metrics_against_gain("0.3"), _IT, "xs must be a sequence"),
+        (lambda: report_characteristic_polynomial(1, "z", g, T), _IT, "z must be a SymPy Symbol"),
+        (lambda: report_characteristic_polynomial(10**9, z, g, T), _IA, "d = 1000000000 samples"),
+        # from_control
+        (lambda: _from_control(control.tf(1, [1, 1])), _IA, "sys is a continuous-time"),
+        (lambda: _from_control(control.tf(1, [1, 1], True)), _IA, "unspecified sampling period"),
+        (lambda: _from_control(control.tf(1, [1, 1], 0.1), rationalize=0), _IA, "rationalize must"),
+        (lambda: _from_control("1/(z+1)"), _IT, "sys must be a control.TransferFunction"),
+    ],
+)
+def test_the_door_refuses_with_our_error_naming_the_cause(call, error, message):
+    _refused(call, error, message)
+
+
+_zr = sp.Symbol("z", real=True)
+_n = sp.Symbol("n", integer=True)
+
+
+def _to_control(H, T=0.1, subs=None, name=None):
+    from derivations import to_control
+
+    return to_control(H, z, T, subs=subs, name=name)
+
+
+def _from_control(sys, **kwargs):
+    from derivations import from_control
+
+    return from_control(sys, z, **kwargs)
+
+
+def test_to_control_without_python_control_names_the_extra(monkeypatch):
+    monkeypatch.setitem(sys.modules, "control", None)  # import control -> ImportError
+    error = _refused(
+        lambda: _to_control(1 / (z - half)), errors.MissingDependencyError, r"servo-z\[control\]"
+    )
+    assert isinstance(error, ImportError)
+
+
+def test_the_notebook_helpers_without_ipython_name_the_extra(monkeypatch):
+    from derivations.presentation import notebook
+
+    for name in ("IPython", "IPython.display"):
+        monkeypatch.setitem(sys.modules, name, None)
+    _refused(lambda: notebook.table(["a"], [[1]]), errors.MissingDependencyError, "notebook")
+    _refused(notebook.setup, errors.MissingDependencyError, r"servo-z\[notebook\]")
+
+
+def test_hurwitz_conditions_normalise_a_negative_leading_coefficient():
+    from derivations import hurwitz_conditions
+
+    stable = sp.expand(-(w + 1) * (w + 2) * (w + 3))
+    assert all(c == sp.true for c in hurwitz_conditions(stable, w))
+    assert hurwitz_conditions(stable, w) == hurwitz_conditions(-stable, w)
+
+
+def test_the_report_loop_helpers_stay_right_at_the_extremes():
+    assert settling_samples_bound(1e-17) == pytest.approx(-np.log(0.05) / 1e-17 - 1, rel=1e-9)
+    assert 0 < settling_samples_bound(0.25000000000000006) < 100
+    assert 0 < settling_samples_bound(0.24999999999999997) < 100
+    for x in (5e-324, 1e-200, 1e150):  # the formula far from x = 1 against the recursion
+        n = 4
+        assert unified_step_values(x, n) == pytest.approx(ideal_step(x, n - 1).tolist(), rel=1e-12)
