@@ -183,6 +183,39 @@ def finite_real(value, name: str) -> float:
     return value
 
 
+def real_array(values, name: str):
+    """``values`` as a 1-D float array: numbers only (never strings), real, any length.
+
+    Non-finite entries are left for the caller to judge.
+
+    >>> real_array([1, 2.5], "t").tolist()
+    [1.0, 2.5]
+    """
+    import numpy as np  # noqa: PLC0415
+
+    if isinstance(values, (str, bytes)):
+        raise InvalidTypeError(
+            f"{name} must be an array of numbers, not the string {shorten(repr(values))}"
+        )
+    array = np.asarray(values)
+    if array.dtype.kind in "USO" and array.size:
+        for i, v in enumerate(array.ravel().tolist()):
+            if isinstance(v, (str, bytes)):
+                raise InvalidTypeError(
+                    f"{name}[{i}] is the string {shorten(repr(v))}; {name} must hold numbers"
+                )
+        if array.dtype.kind == "O":  # SymPy numbers, None, ...: one by one
+            flat = array.ravel().tolist()
+            array = np.array(
+                [finite_real(v, f"{name}[{i}]") for i, v in enumerate(flat)], dtype=float
+            ).reshape(array.shape)
+    if array.dtype.kind == "c":
+        raise InvalidArgumentError(f"{name} must be real, got complex values")
+    if array.dtype.kind not in "biuf":
+        raise InvalidTypeError(f"{name} must be an array of numbers, got dtype {array.dtype}")
+    return array.astype(float)
+
+
 def check_contains(expr: sp.Expr, var: sp.Symbol, name: str) -> None:
     """Refuse an expression that looks like a function of another variable.
 

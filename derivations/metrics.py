@@ -129,8 +129,8 @@ class StepMetrics:
 
 
 def _validate(t, y, r, band):
-    t = np.asarray(t, dtype=float)
-    y = np.asarray(y, dtype=float)
+    t = _checks.real_array(t, "t")
+    y = _checks.real_array(y, "y")
     if t.ndim != 1 or y.ndim != 1 or len(t) != len(y):
         raise InvalidArgumentError(
             f"t and y must be 1-D arrays of equal length, got shapes {t.shape} and {y.shape}"

@@ -465,6 +465,15 @@ _IA, _IT = errors.InvalidArgumentError, errors.InvalidTypeError
         (lambda: metrics_against_gain("0.3"), _IT, "xs must be a sequence"),
         (lambda: report_characteristic_polynomial(1, "z", g, T), _IT, "z must be a SymPy Symbol"),
         (lambda: report_characteristic_polynomial(10**9, z, g, T), _IA, "d = 1000000000 samples"),
+        # step_metrics: arrays of numbers, never strings
+        (lambda: step_metrics(["0", "1"], [0, 1], 1), _IT, r"t\[0\] is the string"),
+        (
+            lambda: step_metrics([0, 1], "01", 1),
+            _IT,
+            "y must be an array of numbers, not the string",
+        ),
+        (lambda: step_metrics([0, 1], [0, 1j], 1), _IA, "y must be real"),
+        (lambda: step_metrics([0, 1], [None, 1], 1), _IT, r"y\[0\] must be a number"),
         # from_control
         (lambda: _from_control(control.tf(1, [1, 1])), _IA, "sys is a continuous-time"),
         (lambda: _from_control(control.tf(1, [1, 1], True)), _IA, "unspecified sampling period"),

@@ -98,7 +98,7 @@ def metrics_against_gain(xs, n: int = 400, delay: int = 1, band: float = 0.05) -
     """
     if isinstance(xs, (str, bytes)) or not hasattr(xs, "__iter__"):
         raise InvalidTypeError(f"xs must be a sequence of numbers, got {type(xs).__name__}")
-    xs = np.array([finite_real(x, f"xs[{i}]") for i, x in enumerate(xs)], dtype=float)
+    xs = np.array([finite_real(x, f"xs[{i}]") for i, x in enumerate(np.ravel(xs).tolist())])
     if len(xs) > MAX_SAMPLES:
         raise InvalidArgumentError(f"xs holds {len(xs)} values, beyond the limit of {MAX_SAMPLES}")
     n = check_count(n, "n", minimum=1, maximum=MAX_SAMPLES)
