@@ -20,7 +20,9 @@ from derivations import InvalidTypeError, evaluate_sequence
 PACKAGE = Path(__file__).resolve().parents[1] / "derivations"
 DOOR = PACKAGE / "_checks.py"
 #: callables that evaluate a string as code (sympify's non-strict path does)
-FORBIDDEN = {"sympify", "S", "parse_expr", "parse_latex", "sympify_method_args"}
+FORBIDDEN = {"sympify", "S", "parse_expr", "parse_latex", "sympify_method_args", "nsimplify"}
+#: the calls that remain, each on a value the module built itself: file -> names
+ALLOWED = {"derivations/stability.py": {"nsimplify"}}  # a midpoint of two Floats
 #: builtins that run a string (``Poly.eval`` is a method, not these)
 BUILTINS = {"eval", "exec", "compile"}
 PAYLOAD = "__import__('pathlib').Path('PWNED').touch()"
@@ -49,6 +51,8 @@ def test_no_module_but_the_door_converts_with_sympify():
         for path in sorted(PACKAGE.rglob("*.py"))
         if path != DOOR
         for use in _forbidden_uses(path)
+        if use.rsplit(": ", 1)[1].removesuffix("(...)")
+        not in ALLOWED.get(str(path.relative_to(PACKAGE.parent)), ())
     ]
     assert offenders == [], "convert through derivations._checks instead:\n" + "\n".join(offenders)
 
@@ -128,4 +132,14 @@ def test_a_symbol_named_like_code_is_never_run(tmp_path, monkeypatch):
     )
     with pytest.raises(ValueError, match="give their values in subs"):
         evaluate_sequence(f, k, range(3))
+    assert not (tmp_path / "PWNED").exists()
+
+
+def test_the_errata_rows_run_no_string(tmp_path, monkeypatch):
+    from derivations.lab.errata import impulse_response_rows
+
+    monkeypatch.chdir(tmp_path)
+    for kwargs in (dict(r=PAYLOAD), dict(x=PAYLOAD)):
+        with pytest.raises(InvalidTypeError, match="must be a number, not the string"):
+            impulse_response_rows(**{"x": 0.1, "n": 3, **kwargs})
     assert not (tmp_path / "PWNED").exists()

@@ -42,6 +42,7 @@ from fractions import Fraction
 import numpy as np
 import sympy as sp
 
+from .. import _checks
 from ..errors import InvalidArgumentError
 from ..metrics import step_metrics
 from ..servo_loop.ideal_loop import metrics_against_gain
@@ -300,15 +301,20 @@ def impulse_response_rows(x, n: int, r=1) -> list[tuple[int, float, float]]:
     >>> [row[1] for row in impulse_response_rows(0.1, 5)]
     [0.0, 0.0, 0.1, 0.1, 0.09]
     """
-    if n < 1:
-        raise InvalidArgumentError(f"n must be >= 1, got {n}")
+    x = _checks.finite_real(x, "x") if not isinstance(x, Fraction) else x
+    n = _checks.check_count(n, "n", minimum=1)
+    r = _checks.finite_real(r, "r")
     xf = Fraction(x).limit_denominator(10**9)
     h = [Fraction(0), Fraction(0)]
     while len(h) < n:
         m = len(h)
         h.append(h[m - 1] - xf * h[m - 2] + (xf if m == 2 else 0))
     S = symbols()
-    values = {S["g"]: sp.Rational(xf.numerator, xf.denominator), S["T"]: 1, S["r"]: sp.nsimplify(r)}
+    values = {
+        S["g"]: sp.Rational(xf.numerator, xf.denominator),
+        S["T"]: 1,
+        S["r"]: _checks.exact(r, "r"),
+    }
     rows = []
     for kk in range(n):
         claimed = float(sp.N(EQUATIONS["13"](kk).subs(values), 30))
