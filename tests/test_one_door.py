@@ -143,3 +143,83 @@ def test_the_errata_rows_run_no_string(tmp_path, monkeypatch):
         with pytest.raises(InvalidTypeError, match="must be a number, not the string"):
             impulse_response_rows(**{"x": 0.1, "n": 3, **kwargs})
     assert not (tmp_path / "PWNED").exists()
+
+
+# -- every argument of every core function, one at a time ------------------------------
+
+_s, _w = sp.symbols("s w")
+_x = sp.Symbol("x", positive=True)
+
+
+def _valid_calls():
+    """(function, a valid call's arguments): each will get the payload in one argument."""
+    import numpy as np
+
+    import derivations as d
+    from derivations.servo_loop import delay, ideal_loop, pole_behaviour, unified_step
+
+    t = np.linspace(0, 1, 11)
+    chi = z**2 - z + g * T
+    return [
+        (d.zoh_discretize, dict(G=1 / _s, s=_s, z=z, T=T, delay=0)),
+        (d.closed_loop, dict(C=g, G=T / (z**2 - z), z=z)),
+        (d.characteristic_polynomial, dict(C=g, G=T / (z**2 - z), z=z)),
+        (d.difference_equation, dict(H=_loop(), z=z, k=k)),
+        (d.jury_conditions, dict(poly=chi, z=z)),
+        (d.jury_table, dict(poly=chi, z=z)),
+        (d.bilinear, dict(poly=chi, z=z, w=_w)),
+        (d.routh_array, dict(poly=_w**2 + 2 * _w + 1, w=_w)),
+        (d.hurwitz_matrix, dict(poly=_w**2 + 2 * _w + 1, w=_w)),
+        (d.hurwitz_minors, dict(poly=_w**2 + 2 * _w + 1, w=_w)),
+        (d.hurwitz_conditions, dict(poly=_w**2 + 2 * _w + 1, w=_w)),
+        (d.stable_interval, dict(poly=chi, z=z, param=g)),
+        (d.is_schur_stable, dict(coefficients=[1, -1, 0.5])),
+        (d.inverse_z, dict(F=z / (z - sp.Rational(1, 2)), z=z, k=k)),
+        (d.step_response, dict(H=sp.Rational(1, 2) / (z - sp.Rational(1, 2)), z=z, k=k, r=1)),
+        (d.evaluate_sequence, dict(f=g * k, k=k, samples=range(2), dps=15, subs={g: 1})),
+        (d.step_metrics, dict(t=t, y=1 - np.exp(-5 * t), r=1.0, band=0.05)),
+        (delay.report_characteristic_polynomial, dict(d=1, z=z, g=g, T=T)),
+        (delay.stable_gain_interval, dict(d=1, z=z, g=g, T=T)),
+        (delay.gain_bound_closed_form, dict(d=1, T=T)),
+        (ideal_loop.loop_poles, dict(x=0.3, delay=1)),
+        (ideal_loop.spectral_radius, dict(x=0.3, delay=1)),
+        (ideal_loop.ideal_step, dict(x=0.3, n=5, delay=1, r=1.0)),
+        (ideal_loop.metrics_against_gain, dict(xs=[0.3], n=50, delay=1, band=0.05)),
+        (pole_behaviour.continuous_equivalent, dict(pole=0.5, T=0.1)),
+        (pole_behaviour.damping_and_natural_frequency, dict(pole=0.5, T=0.1)),
+        (pole_behaviour.report_loop_polar, dict(x=0.5)),
+        (pole_behaviour.settling_samples_bound, dict(x=0.3, band=0.05)),
+        (unified_step.unified_step, dict(x=_x, k=k, r=1)),
+        (unified_step.unified_step_values, dict(x=0.3, n=5, r=1, dps=20)),
+        (unified_step.unified_step_differences, dict(g=g, T=T, k=k)),
+    ]
+
+
+def _loop():
+    return g * T / (z**2 - z + g * T)
+
+
+def _one_argument_each():
+    for function, kwargs in _valid_calls():
+        for name in kwargs:
+            yield pytest.param(function, kwargs, name, id=f"{function.__name__}-{name}")
+
+
+@pytest.mark.parametrize("function, kwargs, name", list(_one_argument_each()))
+def test_a_string_in_any_argument_is_refused_and_never_run(
+    function, kwargs, name, tmp_path, monkeypatch
+):
+    from derivations.errors import ServoZError
+
+    monkeypatch.chdir(tmp_path)
+    with pytest.raises(ServoZError) as info:
+        function(**{**kwargs, name: PAYLOAD})
+    assert isinstance(info.value, (TypeError, ValueError))
+    assert not (tmp_path / "PWNED").exists()
+
+
+@pytest.mark.parametrize(
+    "function, kwargs", [pytest.param(f, kw, id=f.__name__) for f, kw in _valid_calls()]
+)
+def test_the_valid_calls_are_valid(function, kwargs):
+    function(**kwargs)  # so that each refusal above is the payload's doing
