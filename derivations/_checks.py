@@ -173,14 +173,17 @@ def finite_real(value, name: str) -> float:
     if isinstance(value, sp.Basic):
         if not (value.is_number and value.is_real):
             raise InvalidArgumentError(f"{name} must be a finite real number, got {value}")
-        value = float(value) if value.is_finite else float("nan")
-    elif isinstance(value, (int, float, np.integer, np.floating)):
-        value = float(value)
-    else:
+    elif not isinstance(value, (int, float, np.integer, np.floating)):
         raise InvalidTypeError(f"{name} must be a number, got {type(value).__name__}: {value!r}")
-    if not math.isfinite(value):
-        raise InvalidArgumentError(f"{name} must be a finite number, got {value}")
-    return value
+    try:
+        number = float(value) if not isinstance(value, sp.Basic) or value.is_finite else math.nan
+    except OverflowError:  # an integer (or rational) beyond float64
+        raise InvalidArgumentError(
+            f"{name} = {shorten(value, 40)} is beyond the range of float64"
+        ) from None
+    if not math.isfinite(number):
+        raise InvalidArgumentError(f"{name} must be a finite number, got {number}")
+    return number
 
 
 def real_array(values, name: str):

@@ -223,3 +223,39 @@ def test_a_string_in_any_argument_is_refused_and_never_run(
 )
 def test_the_valid_calls_are_valid(function, kwargs):
     function(**kwargs)  # so that each refusal above is the payload's doing
+
+
+_BAD_VALUES = {
+    "None": None,
+    "nan": float("nan"),
+    "inf": float("inf"),
+    "10^400": 10**400,
+    "-1": -1,
+    "1j": 1j,
+    "list": [1, 2],
+    "object": object(),
+    "10^-400": sp.Rational(1, 10**400),
+    "True": True,
+    "sympy-nan": sp.nan,
+    "0": 0,
+    "1e308": 1e308,
+    "2-D array": [[1.0]],
+}
+
+
+@pytest.mark.parametrize("function, kwargs, name", list(_one_argument_each()))
+def test_a_bad_value_in_any_argument_is_ours_or_accepted(function, kwargs, name):
+    """nan, extremes, wrong types: an error of ours, or an answer -- never numpy's or sympy's."""
+    import warnings
+
+    from derivations.errors import ServoZError
+
+    for label, value in _BAD_VALUES.items():
+        try:
+            with warnings.catch_warnings():
+                warnings.simplefilter("ignore")
+                function(**{**kwargs, name: value})
+        except ServoZError:
+            pass
+        except Exception as exc:  # pragma: no cover  (the failure's report)
+            pytest.fail(f"{name} = {label}: {type(exc).__module__}.{type(exc).__name__}: {exc}")

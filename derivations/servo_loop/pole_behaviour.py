@@ -36,6 +36,8 @@ def _pole(value) -> complex:
         raise InvalidTypeError(f"pole must be a number, got {type(value).__name__}: {value!r}")
     try:
         p = complex(value)
+    except OverflowError:
+        raise InvalidArgumentError(f"pole must be finite in float64, got {value!r}") from None
     except (TypeError, ValueError):
         raise InvalidTypeError(
             f"pole must be a number, got {type(value).__name__}: {value!r}"
