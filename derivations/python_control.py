@@ -137,7 +137,11 @@ def to_control(H, z, T, subs=None, name=None):
         _double(c / lead, f"H's denominator coefficient of z^{m - i}")
         for i, c in enumerate(D.all_coeffs())
     ]
-    return control.tf(num_c, den_c, _double(T, "T"), name=name)
+    dt = _double(T, "T")
+    try:
+        return control.tf(num_c, den_c, dt, name=name)
+    except ValueError as exc:  # python-control's own rules, e.g. on the name
+        raise InvalidArgumentError(f"python-control refuses name = {name!r}: {exc}") from None
 
 
 def _simplest(value: sp.Rational, tolerance: float) -> sp.Rational:

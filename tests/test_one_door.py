@@ -192,6 +192,24 @@ def _valid_calls():
         (unified_step.unified_step, dict(x=_x, k=k, r=1)),
         (unified_step.unified_step_values, dict(x=0.3, n=5, r=1, dps=20)),
         (unified_step.unified_step_differences, dict(g=g, T=T, k=k)),
+        (d.closed_loop, dict(C=([1], [1, 0]), G=([0.1], [1, -1]), z=z)),  # (num, den)
+        (d.zoh_discretize, dict(G=([1], [1, 0]), s=_s, z=z, T=T)),
+    ] + _control_calls()
+
+
+def _control_calls():
+    try:
+        import control
+    except ImportError:  # pragma: no cover  (the extra is not installed)
+        return []
+    import derivations as d
+
+    sampled = control.tf([0.1], [1, -1], 0.1)
+    return [
+        (d.to_control, dict(H=_loop(), z=z, T=0.1, subs={g: 1, T: sp.Rational(1, 10)}, name="x")),
+        (d.from_control, dict(sys=sampled, z=z, rationalize=1e-12)),
+        (d.closed_loop, dict(C=control.tf([5], [1, 0], 0.1), G=sampled, z=z)),
+        (d.zoh_discretize, dict(G=control.tf([1], [1, 0]), s=_s, z=z, T=T)),
     ]
 
 
