@@ -12,7 +12,9 @@ The package has three layers, each a folder:
   (the exact stable set); :func:`inverse_z`, :func:`step_response` (exact
   sequences in real form, or as sums over roots), :func:`evaluate_sequence`
   (their numbers at any precision); :func:`to_control`, :func:`from_control`
-  (python-control in both directions); :func:`step_metrics` (rise and settling time,
+  (python-control in both directions: ``from_control`` gives the exact
+  ``(expr, dt)``; every function taking a transfer function also takes a
+  python-control or ``sympy.physics.control`` one, or ``(num, den)``); :func:`step_metrics` (rise and settling time,
   overshoot of sampled data); :mod:`derivations.servo_loop.delay` (the report's loop
   with d samples of delay), :mod:`derivations.servo_loop.ideal_loop` (numerics of
   that ideal loop against gT), :mod:`derivations.servo_loop.unified_step` (one step

@@ -42,11 +42,16 @@ from __future__ import annotations
 import math
 import numbers
 from collections.abc import Mapping
+from types import ModuleType
+from typing import TYPE_CHECKING
 
 import sympy as sp
 from sympy.core.sympify import _sympify
 
 from .errors import InvalidArgumentError, InvalidTypeError, MissingDependencyError
+
+if TYPE_CHECKING:  # numpy is imported where it is used: `import derivations` stays light
+    import numpy as np
 
 __all__ = [
     "MAX_DELAY",
@@ -186,7 +191,7 @@ def finite_real(value, name: str) -> float:
     return number
 
 
-def real_array(values, name: str):
+def real_array(values, name: str) -> np.ndarray:
     """``values`` as a 1-D float array: numbers only (never strings), real, any length.
 
     Non-finite entries are left for the caller to judge.
@@ -484,7 +489,7 @@ def namesake_hint(left, subs: dict) -> str:
 # -- optional dependencies --------------------------------------------------------
 
 
-def optional_import(module: str, extra: str, purpose: str):
+def optional_import(module: str, extra: str, purpose: str) -> ModuleType:
     """Import an optional dependency, or raise MissingDependencyError naming the extra.
 
     >>> optional_import("math", "none", "a doctest").__name__
@@ -553,7 +558,9 @@ def _polynomial(coeffs: list[sp.Expr], var: sp.Symbol) -> sp.Expr:
     return sp.Add(*(c * var ** (n - i) for i, c in enumerate(coeffs)))
 
 
-def _from_python_control(value, var, name, continuous):
+def _from_python_control(
+    value, var: sp.Symbol, name: str, continuous: bool
+) -> tuple[list, list, sp.Expr | None]:
     """``(num, den, dt)`` of a SISO python-control transfer function."""
     if type(value).__name__ != "TransferFunction":
         raise InvalidTypeError(
@@ -589,7 +596,7 @@ def _from_python_control(value, var, name, continuous):
     return list(num[0][0]), list(den[0][0]), period
 
 
-def _from_sympy_control(value, var, name):
+def _from_sympy_control(value, var: sp.Symbol, name: str) -> tuple[sp.Expr, sp.Expr]:
     """``(num, den)`` expressions of a SISO ``sympy.physics.control`` transfer function."""
     from sympy.physics.control import lti as spc  # noqa: PLC0415  (only when one is passed)
 
@@ -615,7 +622,7 @@ def _from_sympy_control(value, var, name):
     return value.num, value.den
 
 
-def _read(value, var: sp.Symbol, name: str, continuous: bool):
+def _read(value, var: sp.Symbol, name: str, continuous: bool) -> tuple[sp.Expr, sp.Expr | None]:
     """``(expr, period)``: a transfer function as an exact expression and its dt (or None)."""
     period = None
     if _is_from(value, "control"):
