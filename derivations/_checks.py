@@ -33,8 +33,8 @@ Examples
 >>> try:
 ...     exact("__import__('os')", "G")
 ... except InvalidTypeError as exc:
-...     print(str(exc)[:55])
-G must be a SymPy expression or a number, not the strin
+...     print(type(exc).__name__, "strings are never evaluated" in str(exc))
+InvalidTypeError True
 """
 
 from __future__ import annotations
