@@ -54,6 +54,7 @@ if TYPE_CHECKING:  # numpy is imported where it is used: `import derivations` st
     import numpy as np
 
 __all__ = [
+    "MAX_DEGREE",
     "MAX_DELAY",
     "MAX_DPS",
     "MAX_SAMPLES",
@@ -80,6 +81,8 @@ MAX_SAMPLES = 100_000
 MAX_DPS = 10_000
 #: the most samples of delay (z^-d) a function builds
 MAX_DELAY = 1_000
+#: the highest power of the variable in a polynomial or transfer function
+MAX_DEGREE = 1_000
 
 _STRING_HINT = (
     "strings are never evaluated; build it with sympy objects "
@@ -353,6 +356,24 @@ def _wrong_variable_message(expr: sp.Expr, var: sp.Symbol, what: str) -> str:
     )
 
 
+def check_degree(expr: sp.Expr, var: sp.Symbol, name: str) -> None:
+    """Refuse a power of ``var`` (or of a factor holding it) beyond :data:`MAX_DEGREE`.
+
+    Read from the expression's powers before anything is expanded, so that
+    ``z**-10**6`` or ``(z - 1)**5000`` is refused at once rather than expanded
+    into a million coefficients.
+
+    >>> check_degree(sp.Symbol('z')**-3, sp.Symbol('z'), "G")
+    """
+    for power in expr.atoms(sp.Pow):
+        base, exponent = power.as_base_exp()
+        if exponent.is_Integer and abs(int(exponent)) > MAX_DEGREE and base.has(var):
+            raise InvalidArgumentError(
+                f"{name} holds ({shorten(base, 40)})**{exponent}: a degree beyond the limit of "
+                f"{MAX_DEGREE} in {var}"
+            )
+
+
 def as_polynomial(expr, var: sp.Symbol, name: str = "poly", *, min_degree: int = 1) -> sp.Poly:
     """Return ``expr`` as a ``Poly`` in ``var``, with clear errors.
 
@@ -369,7 +390,8 @@ def as_polynomial(expr, var: sp.Symbol, name: str = "poly", *, min_degree: int =
         expr = expr.as_expr()
     expr = as_expr(expr, name)
     if var not in expr.free_symbols:
-        raise InvalidArgumentError(_wrong_variable_message(expr, var, f"{name} = {expr}"))
+        raise InvalidArgumentError(_wrong_variable_message(expr, var, f"{name} = {shorten(expr)}"))
+    check_degree(expr, var, name)
     expr = sp.expand(expr)
     if not expr.is_polynomial(var):
         raise InvalidArgumentError(f"{name} = {expr} is not a polynomial in {var}")
@@ -389,8 +411,9 @@ def as_rational_function(expr, var: sp.Symbol, name: str) -> tuple[sp.Poly, sp.P
     """
     var = as_symbol(var, "variable")
     expr = as_expr(expr, name)
+    check_degree(expr, var, name)
     if not expr.is_rational_function(var):
-        raise InvalidArgumentError(f"{name} = {expr} is not a rational function of {var}")
+        raise InvalidArgumentError(f"{name} = {shorten(expr)} is not a rational function of {var}")
     num, den = sp.fraction(sp.cancel(sp.together(expr)))
     if den == 0:
         raise InvalidArgumentError(f"{name} = {expr} has a zero denominator")
@@ -533,6 +556,11 @@ def _coefficients(values, var: sp.Symbol, name: str, part: str) -> list[sp.Expr]
         )
     if not values:
         raise InvalidArgumentError(f"{name}: the {part} has no coefficients")
+    if len(values) > MAX_DEGREE + 1:
+        raise InvalidArgumentError(
+            f"{name}: the {part} has {len(values)} coefficients, a degree beyond the limit "
+            f"of {MAX_DEGREE}"
+        )
     out = []
     for i, c in enumerate(values):
         where = f"{name} {part}[{i}]"
@@ -691,7 +719,9 @@ def transfer_function(
     >>> transfer_function(([0.5], [1, -1, 0.5]), z, "G")
     1/(2*(z**2 - z + 1/2))
     """
-    expr, dt = _read(value, as_symbol(var, "variable"), name, continuous)
+    var = as_symbol(var, "variable")
+    expr, dt = _read(value, var, name, continuous)
+    check_degree(expr, var, name)
     if dt is not None and period is not None:
         T = basic(period)
         if T.is_number and sp.simplify(T - dt) != 0:
@@ -714,6 +744,7 @@ def transfer_functions(var: sp.Symbol, period=None, **values) -> list[sp.Expr]:
     out, seen = [], None
     for name, value in values.items():
         expr, dt = _read(value, var, name, False)
+        check_degree(expr, var, name)
         if dt is not None:
             if seen is not None and sp.simplify(seen[1] - dt) != 0:
                 raise InvalidArgumentError(

@@ -465,6 +465,12 @@ _IA, _IT = errors.InvalidArgumentError, errors.InvalidTypeError
         (lambda: metrics_against_gain("0.3"), _IT, "xs must be a sequence"),
         (lambda: report_characteristic_polynomial(1, "z", g, T), _IT, "z must be a SymPy Symbol"),
         (lambda: report_characteristic_polynomial(10**9, z, g, T), _IA, "d = 1000000000 samples"),
+        # degrees beyond MAX_DEGREE: refused before anything is expanded
+        (lambda: closed_loop(1, z ** -(10**6), z), _IA, "G holds .*beyond the limit of 1000"),
+        (lambda: inverse_z(z ** -(10**5), z, k), _IA, "F holds .*beyond the limit"),
+        (lambda: jury_conditions((z - half) ** 5000, z), _IA, "poly holds .*beyond the limit"),
+        (lambda: step_response(([1], [1] + [0] * 1001), z, k), _IA, "1002 coefficients"),
+        (lambda: zoh_discretize(s ** -(10**6), s, z, T), _IA, "G holds .*beyond the limit"),
         # step_metrics: arrays of numbers, never strings
         (lambda: step_metrics(["0", "1"], [0, 1], 1), _IT, r"t\[0\] is the string"),
         (
