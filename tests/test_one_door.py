@@ -156,6 +156,7 @@ def _valid_calls():
     import numpy as np
 
     import derivations as d
+    from derivations.presentation import latex
     from derivations.servo_loop import delay, ideal_loop, pole_behaviour, unified_step
 
     t = np.linspace(0, 1, 11)
@@ -194,6 +195,8 @@ def _valid_calls():
         (unified_step.unified_step_differences, dict(g=g, T=T, k=k)),
         (d.closed_loop, dict(C=([1], [1, 0]), G=([0.1], [1, -1]), z=z)),  # (num, den)
         (d.zoh_discretize, dict(G=([1], [1, 0]), s=_s, z=z, T=T)),
+        (latex.polynomial_latex, dict(expr=chi, var=z)),
+        (latex.rational_latex, dict(expr=_loop(), var=z)),
     ] + _control_calls()
 
 
