@@ -117,3 +117,10 @@ def test_expressions_do_not_load_the_neighbours():
     )
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert out.stdout.strip() == ""
+
+
+def test_a_sympy_feedback_is_the_closed_loop():
+    C, G = spc.TransferFunction(5, z, z), spc.TransferFunction(R(1, 10), z - 1, z)
+    loop = spc.Feedback(spc.Series(C, G), spc.TransferFunction(1, 1, z))
+    H = closed_loop(5 / z, LOOP_G, z)
+    assert sp.simplify(step_response(loop, z, k) - step_response(H, z, k)) == 0
