@@ -143,7 +143,7 @@ def schur_at(split: Split, value) -> bool | None:
                 a, b = split.enclosures(bits, iv)
             except _Unsupported:
                 return None
-            v = _interval(sp.nsimplify(value) if not isinstance(value, sp.Basic) else value, iv)
+            v = _interval(value, iv)  # a rational sample of stable_interval
             coeffs = [p + v * q for p, q in zip(a, b)][::-1]  # highest power first
             while coeffs and coeffs[0].a == 0 and coeffs[0].b == 0:
                 coeffs = coeffs[1:]

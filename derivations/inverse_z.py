@@ -189,7 +189,7 @@ def inverse_z(F: ExprLike, z: sp.Symbol, k: sp.Symbol, form: str = "auto") -> sp
     k = _checks.as_symbol(k, "k")
     if k == z:
         raise InvalidArgumentError(f"k must be a symbol other than z = {z}")
-    F = _checks.exact(F, "F")
+    F = _checks.transfer_function(F, z, "F")
     if form not in FORMS:
         raise InvalidArgumentError(
             f"form must be one of {', '.join(map(repr, FORMS))}, got {form!r}"
