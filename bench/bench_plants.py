@@ -40,6 +40,7 @@ from derivations import (
     step_response,
     zoh_discretize,
 )
+from tests.references import series_reference, zoh_reference
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -59,24 +60,9 @@ def timed(fn, repeats=3):
     return statistics.median(times), result
 
 
-def series(F, n, dps=50):
-    """First n coefficients of F(z) = sum f(k) z^-k by long division (mpmath)."""
-    num, den = sp.fraction(sp.cancel(sp.together(F)))
-    a = [mpmath.mpmathify(sp.N(c, dps + 10)) for c in sp.Poly(den, z).all_coeffs()]
-    nd = len(a) - 1
-    b = [mpmath.mpf(0)] * (nd + 1)
-    for (i,), c in sp.Poly(num, z).terms():
-        b[nd - i] = mpmath.mpmathify(sp.N(c, dps + 10))
-    out = []
-    for m in range(n):
-        acc = (b[m] if m < len(b) else 0) - sum(a[j] * out[m - j] for j in range(1, min(m, nd) + 1))
-        out.append(acc / a[0])
-    return out
-
-
 def step_error(H, y):
     with mpmath.workdps(50):
-        ref = series(H * z / (z - 1), N)
+        ref = series_reference(H * z / (z - 1), z, N)
         vals = evaluate_sequence(y, k, range(N), dps=40)
         return max(abs(_mp(v) - r) for v, r in zip(vals, ref))
 
@@ -107,32 +93,9 @@ def bisection_error(chi, bound):
 
 def zoh_reference_error(G, Tv, Gz):
     """Pulse response of Gz against the state-space ZOH of G at 50 digits."""
-    num, den = sp.fraction(sp.cancel(sp.together(G)))
-    den_c = sp.Poly(den, s).all_coeffs()
-    lead = den_c[0]
-    a = [c / lead for c in den_c[1:]]
-    n = len(a)
-    b = [c / lead for c in sp.Poly(num, s).all_coeffs()]
-    b = [0] * (n + 1 - len(b)) + b  # numerator padded to degree n
-    d0 = b[0]
-    c_row = [b[n - i] - d0 * (a[n - 1 - i] if i < n else 0) for i in range(n)]
     with mpmath.workdps(50):
-        A = mpmath.zeros(n + 1, n + 1)
-        for i in range(n - 1):
-            A[i, i + 1] = 1
-        for i in range(n):
-            A[n - 1, i] = -mpmath.mpmathify(sp.N(a[n - 1 - i], 60))
-        A[n - 1, n] = 1  # the input enters the last state
-        M = mpmath.expm(A * mpmath.mpmathify(sp.N(Tv, 60)))
-        Phi = M[:n, :n]
-        Gamma = M[:n, n]
-        C = mpmath.matrix([[mpmath.mpmathify(sp.N(c, 60)) for c in c_row]])
-        h = [mpmath.mpmathify(sp.N(d0, 60))]
-        x = Gamma
-        for _ in range(1, 20):
-            h.append((C * x)[0])
-            x = Phi * x
-        ref = series(Gz, 20)
+        h = zoh_reference(G, s, Tv, 20)
+        ref = series_reference(Gz, z, 20)
         return max(abs(p - q) / max(1, abs(q)) for p, q in zip(ref, h))
 
 

@@ -9,7 +9,7 @@ import mpmath
 import pytest
 import sympy as sp
 from conftest import T, g, k, s, z
-from test_real_plants import series_reference
+from references import series_reference
 
 from derivations import (
     UnitCircleRootError,

@@ -13,7 +13,7 @@ from __future__ import annotations
 import mpmath
 import pytest
 import sympy as sp
-from test_real_plants import (
+from references import (
     DPS,
     assert_close,
     bisect_gain_bound,

@@ -1,0 +1,275 @@
+"""The independent references of the tests and benchmarks, written once.
+
+Nothing here calls into ``derivations``: every reference shares no code with
+the library it checks.
+
+* :func:`series_coefficients` -- the power-series recursion of ``N/D`` in
+  exact arithmetic (sympy);
+* :func:`series_reference` -- the same recursion in mpmath at 50 digits;
+* :func:`zoh_reference` -- a state-space ZOH (``Phi = e^{AT}``, ``Gamma`` from
+  the augmented exponential) at 50 digits;
+* :func:`bisect_gain_bound` -- where the roots leave the unit disc, by a walk
+  and a bisection on the spectral radius (mpmath);
+* :func:`root_moduli` -- the largest root modulus by numpy;
+* :func:`c2d_pulse` -- python-control's ``c2d`` (double precision).
+
+Other sections below hold the references of the newer modules.
+"""
+
+from __future__ import annotations
+
+import control as ct
+import mpmath
+import numpy as np
+import sympy as sp
+
+s, z = sp.symbols("s z")
+
+
+def series_coefficients(F, var, n):
+    """First n coefficients f(0..n-1) of F(var) = sum f(k) var^-k, by recursion.
+
+    F = N/D: D(z) Y(z) = N(z) read as a difference equation in z^-1.
+    """
+    num, den = sp.fraction(sp.cancel(sp.together(F)))
+    N = sp.Poly(num, var)
+    D = sp.Poly(den, var)
+    nd = D.degree()
+    a = D.all_coeffs()  # z^nd ... z^0  ->  w^0 ... w^nd with w = 1/z
+    b = [0] * (nd + 1)
+    for (i,), c in N.terms():
+        b[nd - i] = c
+    out = []
+    for m in range(n):
+        acc = (b[m] if m < len(b) else 0) - sum(a[j] * out[m - j] for j in range(1, min(m, nd) + 1))
+        out.append(sp.nsimplify(acc / a[0]) if isinstance(acc, float) else sp.expand(acc / a[0]))
+    return out
+
+
+def root_moduli(coefficients):
+    """Largest root modulus by numpy (an independent check)."""
+    c = np.array([complex(sp.N(x)) for x in coefficients])
+    while len(c) and c[0] == 0:
+        c = c[1:]
+    if len(c) <= 1:
+        return 0.0
+    return float(np.max(np.abs(np.roots(c))))
+
+
+DPS = 50  #: digits of every reference
+_WORK = DPS + 30  #: digits used while building a reference's inputs
+
+
+def mp_number(value) -> mpmath.mpf | mpmath.mpc:
+    """A numeric sympy expression (no free symbols) as an mpmath number."""
+    v = sp.N(value, _WORK + 10)
+    re, im = v.as_real_imag()
+    re, im = sp.N(re, _WORK + 10), sp.N(im, _WORK + 10)
+    with mpmath.workdps(_WORK + 10):
+        if im == 0:
+            return mpmath.mpf(str(re))
+        return mpmath.mpc(str(re), str(im))
+
+
+def _root_values(expr) -> dict:
+    """Every ``CRootOf`` in ``expr`` as a high-precision number.
+
+    The roots come from ``mpmath.polyroots``; sympy's isolating interval
+    (which is what names the root) only picks which one.
+    """
+    out = {}
+    with mpmath.workdps(_WORK + 10):
+        tiny = mpmath.mpf(10) ** (-_WORK)
+        for r in expr.atoms(sp.CRootOf):
+            coeffs = [int(c) for c in sp.Poly(r.expr, r.poly.gen).all_coeffs()]
+            candidates = mpmath.polyroots(coeffs, maxsteps=500, extraprec=4 * _WORK)
+            box = r._get_interval()
+            real = not hasattr(box, "ax")
+            bounds = (box.a, box.b, 0, 0) if real else (box.ax, box.bx, box.ay, box.by)
+            lo_x, hi_x, lo_y, hi_y = (
+                mpmath.mpf(int(q.p)) / int(q.q) for q in map(sp.Rational, bounds)
+            )
+            inside = [
+                mpmath.mpc(c)
+                for c in candidates
+                if lo_x - tiny <= mpmath.re(c) <= hi_x + tiny
+                and lo_y - tiny <= mpmath.im(c) <= hi_y + tiny
+            ]
+            assert len(inside) == 1, (r, inside)
+            value = inside[0]
+            out[r] = sp.Float(mpmath.nstr(value.real, _WORK + 10), _WORK + 10)
+            if not real:
+                out[r] += sp.I * sp.Float(mpmath.nstr(value.imag, _WORK + 10), _WORK + 10)
+    return out
+
+
+def _constant_atoms(expr, variables) -> list:
+    """Subexpressions free of ``variables`` that a polynomial ring cannot hold (exp, cos, CRootOf, sqrt)."""
+    atoms = expr.atoms(sp.Function, sp.CRootOf, sp.Pow, sp.NumberSymbol)
+    return [
+        a
+        for a in atoms
+        if not (a.free_symbols & set(variables))
+        and not (isinstance(a, sp.Pow) and a.exp.is_Integer)
+        and not a.is_Rational
+    ]
+
+
+def mp_terms(expr, *variables) -> dict:
+    """``expr``, a polynomial in ``variables`` with numeric coefficients: {exponents: mpmath value}."""
+    expr = sp.sympify(expr)
+    atoms = _constant_atoms(expr, variables)
+    dummies = [sp.Dummy() for _ in atoms]
+    coded = expr.xreplace(dict(zip(atoms, dummies)))
+    roots = _root_values(expr)
+    out: dict = {}
+    with mpmath.workdps(_WORK):
+        values = [mp_number(a.xreplace(roots)) for a in atoms]
+        poly = sp.Poly(coded, *variables, *dummies)
+        m = len(variables)
+        for monom, c in poly.terms():
+            term = mpmath.mpf(int(c.p)) / int(c.q) if c.is_Rational else mp_number(c)
+            for v, e in zip(values, monom[m:]):
+                if e:
+                    term *= v**e
+            key = monom[:m]
+            out[key] = out.get(key, 0) + term
+    return out
+
+
+def mp_coefficients(expr, var) -> list:
+    """Coefficients of the polynomial ``expr`` in ``var``, highest power first, in mpmath."""
+    terms = mp_terms(expr, var)
+    n = max(e for (e,) in terms)
+    return [terms.get((n - i,), mpmath.mpf(0)) for i in range(n + 1)]
+
+
+def _numerator_denominator(F, var):
+    """mpmath coefficients of the denominator and the numerator of the rational F(var)."""
+    num, den = sp.fraction(F)  # as written, when that is polynomial over polynomial (fast)
+    try:
+        return mp_coefficients(den, var), mp_coefficients(num, var)
+    except sp.PolynomialError:
+        num, den = sp.fraction(sp.together(F))
+        return mp_coefficients(den, var), mp_coefficients(num, var)
+
+
+def series_reference(F, var, n) -> list:
+    """f(0..n-1) of F(var) = sum f(k) var^-k: D(z) Y(z) = N(z) read as a recursion in z^-1."""
+    a, b = _numerator_denominator(F, var)
+    nd = len(a) - 1
+    assert len(b) - 1 <= nd, "F must be proper"
+    b = [mpmath.mpf(0)] * (nd + 1 - len(b)) + b
+    out = []
+    with mpmath.workdps(DPS):
+        for m in range(n):
+            acc = mpmath.mpmathify(b[m]) if m <= nd else mpmath.mpf(0)
+            for j in range(1, min(m, nd) + 1):
+                acc -= a[j] * out[m - j]
+            out.append(acc / a[0])
+    return out
+
+
+def zoh_reference(G, s, Tv, n, delay=0) -> list:
+    """Pulse response h(0..n-1) of the ZOH-sampled proper G(s), by state space at 50 digits.
+
+    Controllable canonical realisation (A, B, C, D) of G;
+    ``expm([[A, B], [0, 0]] T) = [[Phi, Gamma], [0, 1]]``; h(0) = D,
+    h(k) = C Phi^(k-1) Gamma; ``delay`` whole samples shift it.
+    """
+    a, b = _numerator_denominator(G, s)
+    with mpmath.workdps(DPS):
+        n_s = len(a) - 1
+        assert len(b) - 1 <= n_s, "G must be proper"
+        lead = a[0]
+        a = [c / lead for c in a]
+        b = [mpmath.mpf(0)] * (n_s + 1 - len(b)) + [c / lead for c in b]
+        D = b[0]
+        c = [b[i] - D * a[i] for i in range(n_s + 1)]  # strictly proper part, s^(n_s - i)
+        Tm = mp_number(Tv)
+        M = mpmath.zeros(n_s + 1, n_s + 1)
+        for i in range(n_s - 1):
+            M[i, i + 1] = Tm
+        for j in range(n_s):
+            M[n_s - 1, j] = -a[n_s - j] * Tm
+        M[n_s - 1, n_s] = Tm
+        E = mpmath.expm(M)
+        Phi = E[:n_s, :n_s]
+        x = E[:n_s, n_s]  # Gamma
+        C = mpmath.matrix([[c[n_s - j] for j in range(n_s)]])
+        h = [D]
+        for _ in range(1, n):
+            h.append((C * x)[0, 0])
+            x = Phi * x
+    return ([mpmath.mpf(0)] * delay + h)[:n]
+
+
+def assert_close(values, reference, tol=1e-25, scale=1):
+    """|values - reference| <= tol * max(scale, |reference|), term by term."""
+    assert len(values) == len(reference)
+    for i, (a, b) in enumerate(zip(values, reference)):
+        a = mp_number(a) if isinstance(a, sp.Basic) else a
+        with mpmath.workdps(DPS):
+            err = abs(a - b)
+            assert err <= tol * max(scale, abs(b)), f"k = {i}: {a} != {b} (error {err})"
+
+
+def spectral_radius(terms: dict, param_value) -> mpmath.mpf:
+    """max |root| of sum c z^i x^j (terms from mp_terms(P, z, x)) at x = param_value."""
+    n = max(i for i, _ in terms)
+    coeffs = [mpmath.mpf(0)] * (n + 1)
+    for (i, j), c in terms.items():
+        coeffs[n - i] += c * param_value**j
+    while coeffs and coeffs[0] == 0:
+        coeffs.pop(0)
+    roots = mpmath.polyroots(coeffs, maxsteps=400, extraprec=2 * DPS)
+    return max(abs(r) for r in roots)
+
+
+def bisect_gain_bound(P, z, param, start, direction=1, steps=110) -> mpmath.mpf:
+    """Where the roots of P(z, param) first leave the unit disc, walking from ``start``.
+
+    ``start`` must be stable.  The walk doubles the distance from ``start``
+    until a root has |z| >= 1, then bisects ``steps`` times (mpmath, 50 digits);
+    ``direction * inf`` if it is still stable 10^8 away.
+    """
+    terms = mp_terms(P, z, param)
+    with mpmath.workdps(DPS):
+        start = mpmath.mpf(start)
+
+        def stable(x):
+            return spectral_radius(terms, x) < 1
+
+        assert stable(start), "the walk must start at a stable gain"
+        step = mpmath.mpf(1) / 64
+        inside = start
+        while True:
+            outside = start + direction * step
+            if not stable(outside):
+                break
+            inside = outside
+            step *= 2
+            if step > 1e8:
+                return direction * mpmath.inf  # stable as far as the walk went
+        for _ in range(steps):
+            mid = (inside + outside) / 2
+            if stable(mid):
+                inside = mid
+            else:
+                outside = mid
+        return (inside + outside) / 2
+
+
+def c2d_pulse(G, s, Tv, n, delay=0) -> list:
+    """Pulse response of python-control's ``c2d(G, T, 'zoh')`` (double precision)."""
+    num, den = sp.fraction(sp.together(G))
+    sysc = ct.tf(
+        [complex(c).real for c in sp.Poly(num, s).all_coeffs()],
+        [complex(c).real for c in sp.Poly(den, s).all_coeffs()],
+    )
+    sysd = ct.c2d(sysc, float(Tv), "zoh")
+    nd, dd = sysd.num[0][0], sysd.den[0][0]
+    Hz = sp.Add(*(sp.Float(c, 17) * z**i for i, c in enumerate(reversed(nd)))) / sp.Add(
+        *(sp.Float(c, 17) * z**i for i, c in enumerate(reversed(dd)))
+    )
+    return series_reference(Hz / z**delay, z, n)
