@@ -32,6 +32,7 @@ import copy
 import difflib
 import re
 import sys
+import unicodedata
 from pathlib import Path
 
 import nbformat
@@ -43,6 +44,7 @@ from derivations.i18n.catalog import (
     Recorder,
     placeholders,
 )
+from derivations.i18n.po_syntax import CatalogSyntaxError, check_po_file
 from derivations.presentation.glossary import GLOSSARY
 
 from .errors import CatalogError
@@ -78,6 +80,15 @@ def handout_units() -> list[tuple[str, str, bool]]:
 
 
 def _read_po(path: Path) -> polib.POFile:
+    """The catalog at ``path``, after the strict syntax check (:mod:`derivations.i18n.po_syntax`)."""
+    try:
+        check_po_file(path)
+    except CatalogSyntaxError as exc:
+        raise CatalogError(f"{_rel(path)}{str(exc).removeprefix(str(path))}") from None
+    except OSError as exc:
+        raise CatalogError(
+            f"{_rel(path)}: not a readable PO file ({exc.strerror or exc})"
+        ) from None
     try:
         return polib.pofile(str(path))
     except (OSError, ValueError) as exc:
@@ -158,10 +169,39 @@ LIST_ITEM = re.compile(r"^\s*(?:[*+-]|\d+\.)\s", re.M)
 HEADING = re.compile(r"^#+ ")
 KEPT_AS_IS = 3  # an entry of at most this many words may stay English (names, symbols)
 KEEP_ENGLISH = "keep English"  # translator comment: this entry stays English on purpose
+NUMBER = re.compile(r"\d+(?:[.,]\d+)*")
+NOT_PROSE = re.compile(r"https?://\S+|\]\([^)]*\)|\{\d+\}")  # links' targets, placeholders
+SPELLED = 20  # a whole number up to this may stand for an English word ("three", "cubic", "both")
+
+
+def numbers(text: str) -> set[str]:
+    """The numbers written in ``text`` outside math, code, link targets and placeholders.
+
+    Full-width digits count as digits (NFKC).
+
+    >>> sorted(numbers("T = 0.1 s, {1} samples, $x^2$, ５ 回"))
+    ['0.1', '5']
+    """
+    text = NOT_PROSE.sub(" ", VERBATIM.sub(" ", unicodedata.normalize("NFKC", text)))
+    return {n.rstrip(".,") for n in NUMBER.findall(text)}
+
+
+def number_problems(msgid: str, msgstr: str) -> list[str]:
+    """A translation must keep every number of the English and state none of its own.
+
+    A whole number up to :data:`SPELLED` may be added (the English spells it
+    out: "three methods", "a cubic", "both roots").
+    """
+    english, translated = numbers(msgid), numbers(msgstr)
+    out = [f"number {n} of the English missing" for n in sorted(english - translated)]
+    own = [n for n in sorted(translated - english) if not (n.isdigit() and int(n) <= SPELLED)]
+    out += [f"number {n} not in the English" for n in own]
+    return out
 
 
 def malformed(msgid: str, msgstr: str, keep_english: bool = False) -> list[str]:
-    """What a translation breaks: placeholders, math, code, Markdown structure, punctuation style."""
+    """What a translation breaks: placeholders, numbers, math, code, Markdown structure,
+    punctuation style."""
     out = []
     if placeholders(msgid) != placeholders(msgstr):
         out.append(
@@ -179,6 +219,7 @@ def malformed(msgid: str, msgstr: str, keep_english: bool = False) -> list[str]:
         out.append("table cells changed")
     if msgid.count("**") != msgstr.count("**"):
         out.append("bold markers (**) changed")
+    out += number_problems(msgid, msgstr)
     rest = QUOTED.sub("", VERBATIM.sub("", msgstr))
     if "．" in rest or "，" in rest:
         out.append("punctuation: this edition uses 。 and 、, not ． and ，")
@@ -192,8 +233,14 @@ def malformed(msgid: str, msgstr: str, keep_english: bool = False) -> list[str]:
     return out
 
 
-def problems(path: Path) -> list[str]:
-    """Untranslated, fuzzy and malformed entries of one catalog, one line each."""
+def problems(path: Path, complete: bool = True) -> list[str]:
+    """Untranslated, fuzzy and malformed entries of one catalog, one line each.
+
+    ``complete=False``: only what is malformed (the syntax, and translations
+    that change placeholders, numbers, math or markup) -- what the handout
+    build refuses before anything runs; a missing translation it refuses
+    when the text is looked up, naming the notebook and cell.
+    """
     if not path.exists():
         return [f"{_rel(path)}: missing (run: python -m tools.catalogs update)"]
     try:
@@ -206,6 +253,8 @@ def problems(path: Path) -> list[str]:
             continue
         shown = e.msgid.replace("\n", " ")[:100]
         if "fuzzy" in e.flags or not e.msgstr:
+            if not complete:
+                continue
             state = "fuzzy" if "fuzzy" in e.flags else "untranslated"
             lines.append(f"{_rel(path)}:{e.linenum}: {state}: {shown!r}")
             continue

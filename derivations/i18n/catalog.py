@@ -46,6 +46,7 @@ from collections.abc import Iterable, Mapping
 from pathlib import Path
 
 from ..errors import InvalidArgumentError, MissingTranslation
+from .po_syntax import check_po_file
 
 __all__ = [
     "MissingTranslation",
@@ -278,13 +279,19 @@ def generated_units(markdown: str) -> list[str]:
 
 
 def load_catalog(paths: Path | Iterable[Path]) -> Catalog:
-    """A :class:`Catalog` from one or more PO files (entries without translation are left out)."""
+    """A :class:`Catalog` from one or more PO files (entries without translation are left out).
+
+    Each file is first checked strictly (:func:`~derivations.i18n.po_syntax.check_po_file`):
+    an unterminated string, a keyword out of place or a duplicate msgid raises
+    :class:`~derivations.i18n.po_syntax.CatalogSyntaxError` naming the file and line.
+    """
     import polib  # noqa: PLC0415
 
     if isinstance(paths, (str, Path)):
         paths = [paths]
     entries, fuzzy = {}, set()
     for path in paths:
+        check_po_file(path)
         for entry in polib.pofile(str(path)):
             if entry.obsolete:
                 continue

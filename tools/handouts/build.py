@@ -54,6 +54,7 @@ from derivations._atomic import write_bytes_atomically
 from derivations.i18n.catalog import load_catalog
 from derivations.i18n.figure_text import CATALOGS_VARIABLE
 
+from .. import catalogs as catalog_check
 from .. import run_notebooks
 from ..errors import BuildError, TranslationError
 from . import kernel_zygote
@@ -250,11 +251,31 @@ def _kernels(args):
                 zygote.kill()
 
 
+def _check_catalog(po: Path, checked: dict) -> None:
+    """Refuse a catalog with a syntax error or a malformed translation (naming file and line).
+
+    The translators' own check (``python -m tools.catalogs check``) without
+    the untranslated entries: a translation that drops a placeholder, states
+    a number of its own or changes the math would make the Japanese PDF say
+    something the English does not.
+    """
+    if po in checked:
+        return
+    bad = catalog_check.problems(po, complete=False)
+    checked[po] = bad
+    if bad:
+        more = f" (and {len(bad) - 1} more)" if len(bad) > 1 else ""
+        raise TranslationError(
+            f"{run_notebooks.one_line(bad[0], 300)}{more}; see python -m tools.catalogs check"
+        )
+
+
 def _catalogs(paths: list[Path], langs: list[str], locale: Path) -> dict:
-    """Per notebook, the Japanese catalog (its own entries and the handout's words)."""
+    """Per notebook, the Japanese catalog (its own entries and the handout's words), checked."""
     if "ja" not in langs:
         return {}
-    found = {}
+    found: dict = {}
+    checked: dict = {}
     words = locale / "ja" / HANDOUT_CATALOG
     for path in paths:
         po = locale / "ja" / f"{path.stem}.po"
@@ -264,6 +285,7 @@ def _catalogs(paths: list[Path], langs: list[str], locale: Path) -> dict:
                     f"{path.name}: no Japanese catalog {_show(needed)} (run python -m tools.catalogs "
                     "update, then translate it; or build with --lang en)"
                 )
+            _check_catalog(needed, checked)
         try:
             found[path.name] = load_catalog([po, words])
         except (OSError, ValueError) as exc:
