@@ -290,6 +290,52 @@ end
 
 local FULL_WIDTH_PX = 900
 
+-- Only web links and links inside the handout survive: a link to anything
+-- else (javascript:, file:, data:, a relative file) becomes its plain text,
+-- so the PDF holds no link annotation that a viewer could act on.
+local function Link(link)
+  local target = link.target
+  if target:match("^[Hh][Tt][Tt][Pp][Ss]?://") or target:match("^#") then
+    return nil
+  end
+  return link.content
+end
+
+-- Typst cannot break a line inside a word; a very long one (a hash, a
+-- pasted blob) would be laid out for minutes.  A word of LONG_WORD or more
+-- characters gets a break opportunity (a zero-width space) every
+-- BREAK_EVERY characters.  Math, code and link targets are not words (Str)
+-- and are never touched; a web address as text keeps its characters up to
+-- LONG_URL, so that it stays copyable.
+local LONG_WORD, BREAK_EVERY, LONG_URL = 60, 10, 1000
+local BREAK = "\u{200B}"
+
+local function Str(str)
+  local text = str.text
+  if #text < LONG_WORD then
+    return nil
+  end
+  local n = utf8.len(text)
+  if not n or n < LONG_WORD or (text:match("^%a[%w+.-]*://") and n <= LONG_URL) then
+    return nil
+  end
+  -- separate Str elements: pandoc's Typst writer is quadratic in the length of one Str
+  local out, chunk, count = {}, {}, 0
+  for _, c in utf8.codes(text) do
+    chunk[#chunk + 1] = utf8.char(c)
+    count = count + 1
+    if count % BREAK_EVERY == 0 and count < n then
+      chunk[#chunk + 1] = BREAK
+      out[#out + 1] = pandoc.Str(table.concat(chunk))
+      chunk = {}
+    end
+  end
+  if #chunk > 0 then
+    out[#out + 1] = pandoc.Str(table.concat(chunk))
+  end
+  return out
+end
+
 function Image(img)
   local px = tonumber(img.attributes["width"])
   img.attributes["width"] = nil
@@ -349,6 +395,6 @@ end
 -- pandoc then visits; order the passes explicitly:
 return {
   { Div = Div },
-  { Math = Math, Image = Image },
+  { Math = Math, Image = Image, Link = Link, Str = Str },
   { Inlines = keep_units_together },
 }

@@ -14,7 +14,8 @@ half-executed copy never replaces a good one (files are written atomically;
 with ``--out``, an older copy of a failed notebook there is removed):
 
 * exit status 2 -- bad input: a missing file, a file that is not valid JSON
-  or not a valid Jupyter notebook, a bad option;
+  or not a valid Jupyter notebook, one larger than 200 MB or with more than
+  5,000 cells, a bad option;
 * exit status 1 -- a notebook failed when executed: a cell raised (unless it
   is tagged ``raises-exception``), a cell ran longer than ``--timeout``
   seconds (default 300), or the kernel died.
@@ -42,6 +43,7 @@ ROOT = Path(__file__).resolve().parent.parent
 NOTEBOOKS = ROOT / "notebooks"
 TIMEOUT = 300
 MAX_NOTEBOOK_BYTES = 200 * 1024 * 1024  # a notebook file larger than this is refused
+MAX_CELLS = 5_000  # a notebook with more cells is refused (the suite's largest: 43)
 
 
 # terminal control sequences: CSI (colours, cursor), OSC (titles, links), two-byte escapes
@@ -103,6 +105,11 @@ def load(path: Path) -> nbformat.NotebookNode:
     if not isinstance(data, dict) or "nbformat" not in data:
         raise BadNotebook(
             f"{name}: not a Jupyter notebook: valid JSON, but no 'nbformat' version field"
+        )
+    cells = data.get("cells")
+    if isinstance(cells, list) and len(cells) > MAX_CELLS:  # before validating: that takes GBs
+        raise BadNotebook(
+            f"{name}: {len(cells):,} cells, more than the {MAX_CELLS:,} a notebook may have"
         )
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")

@@ -73,6 +73,7 @@ from .editions import (
     edition_copy,
     is_exercises,
 )
+from .inputs import check_images, check_total_size
 from .printable import prepare
 from .schedule import estimate, load_timings, save_timings
 from .translate import strip_translation_metadata, translate_notebook
@@ -342,13 +343,18 @@ class _Done:
 
 def _load_all(args, paths: list[Path], out: Path) -> tuple[list, int]:
     """Every notebook read and checked before any runs: (notebooks, 0), or ([], failure code)."""
+    try:
+        check_total_size(paths)
+    except BuildError as exc:
+        return [], _fail(out, "notebooks", None, exc)
     notebooks = []
     for i, path in enumerate(paths, start=1):
         try:
             nb = run_notebooks.load(path)
+            check_images(nb, path.name, path.parent)
             if args.stored:
                 nb = prepare(nb, path.name, stored=True)
-        except run_notebooks.BadNotebook as exc:
+        except (run_notebooks.BadNotebook, BuildError) as exc:
             return [], _fail(out, f"[{i}/{len(paths)}] {path.name}", path.stem, exc)
         notebooks.append(nb)
     return notebooks, 0
@@ -382,6 +388,7 @@ def _typeset(plan: _Plan, path: Path, printable, edition: Edition, lang: str):
     """One edition of one notebook in one language: (Typst body, PDF bytes, pages)."""
     folder = _typ_folder(plan.typ_dir, lang, edition)
     source = folder / path.name  # the printable copy pandoc reads
+    check_images(printable, path.name, path.parent)  # fresh Markdown outputs, before pandoc
     run_notebooks.write_atomically(edition_copy(printable, edition), source)
     body = to_typst(source, folder, folder=path.parent)
     single = folder / f"{path.stem}.main.typ"

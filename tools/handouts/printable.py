@@ -7,6 +7,11 @@ overwrites and control characters are removed; an output that only has
 HTML, JavaScript or a widget prints a note ("(HTML output not shown in the
 PDF)") instead of its Python repr; a LaTeX or Markdown rendering larger
 than 20,000 characters falls back to the (cut) plain text.
+
+In Markdown cells, a word of more than 400 characters (outside code spans,
+math, link targets and web addresses) is cut likewise: pandoc's Typst
+writer and Typst itself take minutes on one 300,000-character word.
+Shorter long words get break opportunities in ``handouts/outputs.lua``.
 """
 
 from __future__ import annotations
@@ -27,6 +32,9 @@ OBJECT_REPR = re.compile(r"<[\w.]+ object(?: at 0x[0-9a-fA-F]+)?>")
 CONTROL = re.compile(r"[\x00-\x08\x0b-\x1f\x7f]")
 LONG_RUN = re.compile(r"\S{60,}")  # typst cannot wrap a run without spaces: allow breaks in it
 BREAK = "\u200b"  # zero-width space: a line-break opportunity, invisible
+# spans of Markdown that are never cut: code, math, link targets, <autolinks>, web addresses
+_KEPT = r"`[^`]*`|\$\$.*?\$\$|\$[^$\n]*\$|\]\([^)\s]{0,2000}\)|<[^<>\s]{1,2000}>|https?://[^\s)>\]]{1,1000}"
+MARKDOWN_WORD = re.compile(f"({_KEPT})|([^\\s`$<\\]]{{{MAX_LINE_CHARS + 1},}})", re.S)
 SVG_EXTERNAL = re.compile(r"""href\s*=\s*["'](?!data:|#)""")
 
 
@@ -78,6 +86,25 @@ def cut_text(text: str) -> str:
     return "\n".join(lines) + ("\n" if ends_with_newline or rest else "")
 
 
+def _cut_word(match: re.Match) -> str:
+    word = match.group(2)
+    if word is None:
+        return match.group(0)
+    rest = len(word) - MAX_LINE_CHARS
+    return f"{word[:MAX_LINE_CHARS]} … {_n(rest, 'more character')} (cut for the handout)"
+
+
+def cut_long_words(markdown: str) -> str:
+    """A Markdown cell's source with each word longer than MAX_LINE_CHARS cut, with a note.
+
+    >>> cut_long_words("x" * 500)[395:]
+    'xxxxx … 100 more characters (cut for the handout)'
+    >>> len(cut_long_words("`" + "y" * 500 + "`"))  # a code span is kept
+    502
+    """
+    return MARKDOWN_WORD.sub(_cut_word, markdown)
+
+
 def _text(value) -> str:
     return "".join(value) if isinstance(value, list) else str(value)
 
@@ -116,6 +143,8 @@ def prepare(nb, name: str, stored: bool):
     """
     nb = copy.deepcopy(nb)
     for index, cell in enumerate(nb.cells, start=1):
+        if cell.get("cell_type") == "markdown":
+            cell["source"] = cut_long_words(_text(cell.get("source", "")))
         if cell.get("cell_type") != "code":
             continue
         allowed = "raises-exception" in cell.get("metadata", {}).get("tags", [])

@@ -6,7 +6,9 @@ math or table); the ``typst`` wheel compiles it with ``handouts/style.typ``
 and the IPAexGothic font of ``matplotlib-fontja``.  System fonts are
 ignored and the timestamp is the last commit's, so a rebuild gives
 identical bytes.  An image in a Markdown cell must be a file in the
-notebook's folder (or below it) named by a relative path.
+notebook's folder (or below it) named by a relative path, a regular file of
+at most 20 MB (checked before pandoc runs, :mod:`~tools.handouts.inputs`).
+Only web (http, https) and internal links are kept as links.
 """
 
 from __future__ import annotations
@@ -26,6 +28,7 @@ from .editions import WORDS
 ROOT = Path(__file__).resolve().parents[2]
 HANDOUTS = ROOT / "handouts"
 PANDOC_TIMEOUT = 300  # s; pandoc only ever sees cut outputs, so this is a safety net
+PANDOC_HEAP = "1536m"  # pandoc's heap limit (GHC runtime -M): a safety net too
 
 
 def pandoc_path() -> str:
@@ -71,6 +74,9 @@ def to_typst(notebook: Path, typ_dir: Path, folder: Path | None = None) -> Path:
     shutil.rmtree(typ_dir / media, ignore_errors=True)
     cmd = [
         pandoc_path(),
+        "+RTS",
+        f"-M{PANDOC_HEAP}",
+        "-RTS",
         "--from",
         "ipynb+east_asian_line_breaks",
         "--to",
@@ -101,6 +107,8 @@ def to_typst(notebook: Path, typ_dir: Path, folder: Path | None = None) -> Path:
         except subprocess.TimeoutExpired:
             raise BuildError(f"{name}: pandoc took longer than {PANDOC_TIMEOUT} s") from None
         lines = report.read_text(encoding="utf-8", errors="replace").splitlines()
+    if "Heap exhausted" in proc.stderr:
+        raise BuildError(f"{name}: pandoc needed more than {PANDOC_HEAP} of memory")
     for line in lines:
         kind, cell, src, reason = (line.split("\t") + ["", "", "", ""])[:4]
         if kind == "image":
