@@ -8,6 +8,16 @@ Each notebook runs in a fresh kernel of this Python, with the notebook's
 folder as working directory.  Outputs are made reproducible: execution
 counts run 1, 2, ... and no timing metadata is stored.
 
+When a notebook's run ends (done, failed or interrupted), every process its
+kernel started is ended too, also one in its own session or process group
+(``subprocess.Popen(..., start_new_session=True)``, a daemon): the kernel
+gets a variable ``SERVOZ_KERNEL_RUN`` unique to the run, which every process
+it starts inherits, and after the kernel is shut down each process that
+still has it in its environment (``/proc/<pid>/environ``) is killed.  Limits:
+Linux only (elsewhere nothing is done); a process started with a cleaned
+environment (``env -i``, ``subprocess.Popen(env={})``) or owned by another
+user is not found.
+
 Every failure is one line on stderr naming the notebook (and the cell), with
 no Python traceback, and nothing is written for that notebook, so a stale or
 half-executed copy never replaces a good one (files are written atomically;
@@ -25,9 +35,12 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import re
+import signal
 import sys
 import time
+import uuid
 import warnings
 from pathlib import Path
 
@@ -129,6 +142,47 @@ def load(path: Path) -> nbformat.NotebookNode:
     return nb
 
 
+RUN_VARIABLE = "SERVOZ_KERNEL_RUN"  # in each kernel's environment: which run started it
+
+
+def processes_of_run(token: str) -> list[int]:
+    """The live processes (not this one) whose environment holds ``RUN_VARIABLE=token``."""
+    needle = f"\0{RUN_VARIABLE}={token}\0".encode()
+    found = []
+    try:
+        entries = os.listdir("/proc")
+    except OSError:
+        return []  # not Linux
+    for entry in entries:
+        if not entry.isdigit() or int(entry) == os.getpid():
+            continue
+        try:
+            with open(f"/proc/{entry}/environ", "rb") as f:
+                environ = f.read()
+        except OSError:  # gone, or another user's
+            continue
+        if needle in b"\0" + environ:
+            found.append(int(entry))
+    return found
+
+
+def end_processes_of_run(token: str, rounds: int = 20) -> int:
+    """Kill (SIGKILL) every process of the run ``token``, again until none is left; their count."""
+    killed: set[int] = set()
+    for _ in range(rounds):
+        pids = processes_of_run(token)
+        if not pids:
+            break
+        for pid in pids:
+            try:
+                os.kill(pid, signal.SIGKILL)
+                killed.add(pid)
+            except OSError:
+                pass
+        time.sleep(0.05)
+    return len(killed)
+
+
 def _failed_cell(nb, exc) -> str:
     for index, cell in enumerate(nb.cells, start=1):
         if cell.cell_type != "code":
@@ -181,8 +235,9 @@ def execute(
         resources={"metadata": {"path": str(path.parent)}},
         on_cell_start=on_cell_start,
     )
+    token = uuid.uuid4().hex
     try:
-        client.execute()
+        client.execute(env={**os.environ, RUN_VARIABLE: token})
     except CellTimeoutError:
         raise NotebookError(
             f"{path.name}: timed out after {timeout} s in "
@@ -195,6 +250,8 @@ def execute(
         raise NotebookError(f"{path.name}: {_failed_cell(nb, exc)}") from None
     except RuntimeError as exc:  # e.g. the kernel could not start
         raise NotebookError(f"{path.name}: could not execute: {one_line(exc)}") from None
+    finally:  # the kernel is shut down by now; what it started must not outlive it
+        end_processes_of_run(token)
     for cell in nb.cells:
         cell.metadata.pop("execution", None)
     nb.metadata.pop("widgets", None)
