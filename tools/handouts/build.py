@@ -346,6 +346,8 @@ def _load_all(args, paths: list[Path], out: Path) -> tuple[list, int]:
     try:
         check_total_size(paths)
     except BuildError as exc:
+        for path in paths:
+            _remove_stale(out, path.stem)
         return [], _fail(out, "notebooks", None, exc)
     notebooks = []
     for i, path in enumerate(paths, start=1):
@@ -514,7 +516,9 @@ def _build(args, paths: list[Path], out: Path) -> int:
     try:
         catalogs = _catalogs(paths, args.lang, args.locale)
         words = {"en": WORDS, **({"ja": _japanese_words(catalogs)} if catalogs else {})}
-    except TranslationError as exc:
+    except TranslationError as exc:  # no notebook of this build gets a PDF: none is left stale
+        for path in paths:
+            _remove_stale(out, path.stem)
         return _fail(out, "translations", None, exc)
     plan = _Plan(args, paths, notebooks, out, catalogs, words)
     _stage(plan)

@@ -34,7 +34,7 @@ LONG_RUN = re.compile(r"\S{60,}")  # typst cannot wrap a run without spaces: all
 BREAK = "\u200b"  # zero-width space: a line-break opportunity, invisible
 # spans of Markdown that are never cut: code, math, link targets, <autolinks>, web addresses
 _KEPT = r"`[^`]*`|\$\$.*?\$\$|\$[^$\n]*\$|\]\([^)\s]{0,2000}\)|<[^<>\s]{1,2000}>|https?://[^\s)>\]]{1,1000}"
-MARKDOWN_WORD = re.compile(f"({_KEPT})|([^\\s`$<\\]]{{{MAX_LINE_CHARS + 1},}})", re.S)
+MARKDOWN_WORD = re.compile(f"({_KEPT})|([^\\s`$<\\[\\]*]{{{MAX_LINE_CHARS + 1},}})", re.S)
 SVG_EXTERNAL = re.compile(r"""href\s*=\s*["'](?!data:|#)""")
 
 
