@@ -29,7 +29,14 @@
 --   paths leaving the folder, %-escapes and missing files are replaced by a
 --   placeholder and reported as "refused"; accepted files are reported as
 --   "image" so that the builder can check that no symbolic link leaves the
---   folder.  The builder fails on any refusal.
+--   folder.  The builder fails on any refusal.  (Before pandoc runs, the
+--   builder has checked with stat that each such file is a regular file of
+--   at most 20 MB: tools/handouts/inputs.py.)
+-- * Only web links (http, https) and internal ones (#anchor) stay links; any
+--   other target (javascript:, file:, data:, a relative file) becomes the
+--   link's plain text, so the PDF has no link annotation a viewer could act on.
+-- * A word of 60 characters or more gets a break opportunity every 10
+--   characters (a zero-width space; Typst cannot break inside a word).
 
 local function strip_latex_output(text)
   local body = text:gsub("^%s*%$+", ""):gsub("%$+%s*$", "")

@@ -23,6 +23,15 @@ English text gets the translation of the most similar vanished one, marked
 changed; a new text gets an empty entry; entries whose English is gone are
 dropped.  The Japanese build refuses fuzzy and empty entries, naming the
 notebook and the text.
+
+Every catalog is read strictly first (:mod:`derivations.i18n.po_syntax`):
+an unterminated string, a line that is not PO syntax or a duplicate msgid
+is reported with its file and line (polib alone would read such a file
+truncated, or let the last duplicate win).  ``check`` also compares each
+translation with its English: the same placeholders, math and code, markup
+and numbers (a whole number up to 20 may be added, for a spelled-out
+"three"; any other number must be the English's).  The handout build runs
+the same check, untranslated entries aside, before any notebook executes.
 """
 
 from __future__ import annotations

@@ -1,6 +1,7 @@
 """The PDF handouts, built in stages, one module each.
 
 * :mod:`~tools.handouts.editions` -- what each edition prints (student, code, solutions);
+* :mod:`~tools.handouts.inputs` -- limits checked before pandoc: images, cells, sizes;
 * :mod:`~tools.handouts.printable` -- outputs cut, cleaned and made safe to typeset;
 * :mod:`~tools.handouts.translate` -- the Japanese notebook from the English one and a catalog;
 * :mod:`~tools.handouts.typeset` -- pandoc to Typst, Typst to PDF;

@@ -22,8 +22,20 @@ PDF)") instead of its Python repr; a LaTeX or Markdown rendering larger
 than 20,000 characters falls back to the (cut) plain text.  An image in a
 Markdown cell must be a file in the notebook's folder (or below it) named
 by a relative path: URLs, absolute paths and paths leaving the folder are
-refused.  Raw Typst in a notebook is never passed through, and equation
-tags reach Typst as escaped strings.
+refused; it must be a regular file of at most 20 MB, checked with ``stat``
+before pandoc runs (never a FIFO or a device; :mod:`~tools.handouts.inputs`).
+A word longer than 400 characters in a Markdown cell is cut with a note,
+shorter long words get break opportunities.  Only web (http, https) and
+internal links stay links in the PDF.  Raw Typst in a notebook is never
+passed through, and equation tags reach Typst as escaped strings.
+
+Before anything runs: every notebook is read (at most 200 MB and 5,000
+cells each, 300 MB together) and its images checked; for Japanese, every
+catalog is read strictly (:mod:`derivations.i18n.po_syntax`: unterminated
+strings, stray lines, duplicate msgids) and checked like ``python -m
+tools.catalogs check`` does -- a translation must keep the placeholders,
+numbers, math and markup of the English.  What a notebook's kernel starts
+(in its own session too) is ended with it (:func:`tools.run_notebooks.execute`).
 
 Every failure is one line on stderr naming the notebook (and the cell or
 file), with no Python traceback; the failed notebook's old PDF, its
@@ -31,9 +43,9 @@ intermediate files and the combined PDF are removed, so that no stale file
 passes for a good one, and every PDF is written atomically.  Exit status 1:
 a notebook failed when executed (a cell raised, ran longer than
 ``--timeout`` seconds, or killed the kernel).  Exit status 2: everything
-else -- a bad option, a file that is not a valid notebook, a refused image,
-a saved error output with ``--stored`` (unless the cell is tagged
-``raises-exception``), a pandoc or Typst error or warning.
+else -- a bad option, a file that is not a valid notebook, a refused image
+or catalog, a saved error output with ``--stored`` (unless the cell is
+tagged ``raises-exception``), a pandoc or Typst error or warning.
 """
 
 from __future__ import annotations

@@ -52,7 +52,7 @@ def _text(value) -> str:
 def image_sources(markdown: str) -> list[str]:
     """Every path a Markdown text may name as an image (links' targets of reference definitions too).
 
-    >>> image_sources('![a](x.png "t") <img src="y.png"> [r]: <z w.png>')
+    >>> image_sources('![a](x.png "t") <img src="y.png">\\n[r]: <z w.png>')
     ['x.png', 'z w.png', 'y.png']
     """
     found = []
