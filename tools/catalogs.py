@@ -92,8 +92,9 @@ def _read_po(path: Path) -> polib.POFile:
     """The catalog at ``path``, after the strict syntax check (:mod:`derivations.i18n.po_syntax`)."""
     try:
         check_po_file(path)
-    except CatalogSyntaxError as exc:
-        raise CatalogError(f"{_rel(path)}{str(exc).removeprefix(str(path))}") from None
+    except CatalogSyntaxError as exc:  # "<path>:<line>: what" or "<path>: what"
+        line, _, what = str(exc).removeprefix(str(path)).partition(": ")
+        raise CatalogError(f"{_rel(path)}{line}: not a readable PO file ({what})") from None
     except OSError as exc:
         raise CatalogError(
             f"{_rel(path)}: not a readable PO file ({exc.strerror or exc})"

@@ -201,32 +201,37 @@ def test_a_translation_that_says_something_else_is_refused(
 BAD_PO = {
     "unterminated string": (
         'msgid "# Case"\nmsgstr "# 事例\n\nmsgid "x y z"\nmsgstr "訳"\n',
-        ":2: unterminated string",
+        2,
+        "unterminated string",
     ),
     "duplicate msgid": (
         'msgid "# Case"\nmsgstr "# 事例"\n\nmsgid "# Case"\nmsgstr "# 別"\n',
-        ":4: duplicate msgid '# Case' (first at line 1",
+        4,
+        "duplicate msgid '# Case' (first at line 1",
     ),
-    "stray line": ('msgid "# Case"\nmsgstr "# 事例"\ngarbage here\n', ":3: not PO syntax"),
-    "msgid without msgstr": ('msgid "# Case"\n\nmsgid "b"\nmsgstr "c"\n', ":1: msgid without"),
-    "text after the quote": ('msgid "# Case" x\nmsgstr "# 事例"\n', ":1: text after the closing"),
+    "stray line": ('msgid "# Case"\nmsgstr "# 事例"\ngarbage here\n', 3, "not PO syntax"),
+    "msgid without msgstr": ('msgid "# Case"\n\nmsgid "b"\nmsgstr "c"\n', 1, "msgid without"),
+    "text after the quote": ('msgid "# Case" x\nmsgstr "# 事例"\n', 1, "text after the closing"),
 }
 
 
-@pytest.mark.parametrize("text, message", BAD_PO.values(), ids=BAD_PO.keys())
-def test_a_malformed_catalog_is_refused_by_the_build(tmp_path, folder, out, capsys, text, message):
+@pytest.mark.parametrize("text, line, reason", BAD_PO.values(), ids=BAD_PO.keys())
+def test_a_malformed_catalog_is_refused_by_the_build(
+    tmp_path, folder, out, capsys, text, line, reason
+):
     path, args = japanese_case(tmp_path, folder, text=text)
     code_, _, err = build(path, out, capsys, *args)
-    assert_clean_failure(code_, err, out, 2, "01_case.po" + message)
+    assert_clean_failure(code_, err, out, 2, f"01_case.po:{line}: not a readable PO", reason)
 
 
-@pytest.mark.parametrize("text, message", BAD_PO.values(), ids=BAD_PO.keys())
-def test_a_malformed_catalog_is_refused_by_the_check(tmp_path, capsys, text, message):
+@pytest.mark.parametrize("text, line, reason", BAD_PO.values(), ids=BAD_PO.keys())
+def test_a_malformed_catalog_is_refused_by_the_check(tmp_path, capsys, text, line, reason):
     po = tmp_path / "01_case.po"
     po.write_text(text, encoding="utf-8")
     assert catalogs.main(["check", str(po)]) == 1
     printed = capsys.readouterr().out
-    assert "01_case.po" + message in printed and "every entry is translated" not in printed
+    assert f"01_case.po:{line}: not a readable PO file ({reason}" in printed
+    assert "every entry is translated" not in printed
 
 
 def test_the_real_catalogs_are_well_formed():

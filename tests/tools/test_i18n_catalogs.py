@@ -125,5 +125,5 @@ def test_unreadable_catalogs_are_named_not_tracebacks(tmp_path, monkeypatch, cap
     monkeypatch.setattr(i18n, "catalogs", lambda: [(broken, [("x", "cell 0", False)], "t")])
     assert i18n.main(["update"]) == 2
     err = capsys.readouterr().err
-    assert err.startswith("error: ") and "broken.po: not a readable PO file" in err
+    assert err.startswith("error: ") and "broken.po:2: not a readable PO file" in err
     assert "Traceback" not in err

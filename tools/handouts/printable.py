@@ -8,7 +8,7 @@ HTML, JavaScript or a widget prints a note ("(HTML output not shown in the
 PDF)") instead of its Python repr; a LaTeX or Markdown rendering larger
 than 20,000 characters falls back to the (cut) plain text.
 
-In Markdown cells, a word of more than 400 characters (outside code spans,
+In Markdown cells and outputs, a word of more than 400 characters (outside code spans,
 math, link targets and web addresses) is cut likewise: pandoc's Typst
 writer and Typst itself take minutes on one 300,000-character word.
 Shorter long words get break opportunities in ``handouts/outputs.lua``.
@@ -121,6 +121,8 @@ def _printable_data(data: dict) -> dict:
     for key in ("text/latex", "text/markdown"):
         if key in data and len(_text(data[key])) <= MAX_RICH_CHARS:
             kept[key] = _text(data[key])
+    if "text/markdown" in kept:
+        kept["text/markdown"] = cut_long_words(kept["text/markdown"])
     plain = _text(data.get("text/plain", ""))
     if not kept:
         others = [k for k in data if k != "text/plain"]
