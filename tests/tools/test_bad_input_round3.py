@@ -389,6 +389,7 @@ def test_a_long_word_gets_break_opportunities(folder, out, capsys):
     assert "y" * 300 in "".join(text.split()).replace("\u200b", "")
 
 
+@pytest.mark.filterwarnings("ignore:Non-unique cell id")  # 100,000 random ids: some collide
 def test_a_notebook_of_100000_cells_is_refused_in_bounded_memory(folder, out):
     nb = notebook(*[new_markdown_cell(f"cell {i}") for i in range(100_000)])
     path = write(folder, nb)
