@@ -19,6 +19,7 @@ cause, no traceback and no PDF left (a stale one is planted first).
 from __future__ import annotations
 
 import base64
+import json
 import os
 import resource
 import subprocess
@@ -389,10 +390,14 @@ def test_a_long_word_gets_break_opportunities(folder, out, capsys):
     assert "y" * 300 in "".join(text.split()).replace("\u200b", "")
 
 
-@pytest.mark.filterwarnings("ignore:Non-unique cell id")  # 100,000 random ids: some collide
 def test_a_notebook_of_100000_cells_is_refused_in_bounded_memory(folder, out):
-    nb = notebook(*[new_markdown_cell(f"cell {i}") for i in range(100_000)])
-    path = write(folder, nb)
+    data = json.loads(nbformat.writes(notebook()))
+    data["cells"] += [
+        {"cell_type": "markdown", "id": f"c{i}", "metadata": {}, "source": f"cell {i}"}
+        for i in range(100_000)
+    ]
+    path = folder / NAME
+    path.write_text(json.dumps(data), encoding="utf-8")  # nbformat.write would take a minute
     code_, _, err = bounded(path, out, "--stored", "--lang", "en")
     assert_clean_failure(code_, err, out, 2, NAME, "100,001 cells, more than the 5,000")
 
