@@ -22,8 +22,20 @@ PDF)") instead of its Python repr; a LaTeX or Markdown rendering larger
 than 20,000 characters falls back to the (cut) plain text.  An image in a
 Markdown cell must be a file in the notebook's folder (or below it) named
 by a relative path: URLs, absolute paths and paths leaving the folder are
-refused.  Raw Typst in a notebook is never passed through, and equation
-tags reach Typst as escaped strings.
+refused; it must be a regular file of at most 20 MB, checked with ``stat``
+before pandoc runs (never a FIFO or a device; :mod:`~tools.handouts.inputs`).
+A word longer than 400 characters in a Markdown cell is cut with a note,
+shorter long words get break opportunities.  Only web (http, https) and
+internal links stay links in the PDF.  Raw Typst in a notebook is never
+passed through, and equation tags reach Typst as escaped strings.
+
+Before anything runs: every notebook is read (at most 200 MB and 5,000
+cells each, 300 MB together) and its images checked; for Japanese, every
+catalog is read strictly (:mod:`derivations.i18n.po_syntax`: unterminated
+strings, stray lines, duplicate msgids) and checked like ``python -m
+tools.catalogs check`` does -- a translation must keep the placeholders,
+numbers, math and markup of the English.  What a notebook's kernel starts
+(in its own session too) is ended with it (:func:`tools.run_notebooks.execute`).
 
 Every failure is one line on stderr naming the notebook (and the cell or
 file), with no Python traceback; the failed notebook's old PDF, its
@@ -31,9 +43,9 @@ intermediate files and the combined PDF are removed, so that no stale file
 passes for a good one, and every PDF is written atomically.  Exit status 1:
 a notebook failed when executed (a cell raised, ran longer than
 ``--timeout`` seconds, or killed the kernel).  Exit status 2: everything
-else -- a bad option, a file that is not a valid notebook, a refused image,
-a saved error output with ``--stored`` (unless the cell is tagged
-``raises-exception``), a pandoc or Typst error or warning.
+else -- a bad option, a file that is not a valid notebook, a refused image
+or catalog, a saved error output with ``--stored`` (unless the cell is
+tagged ``raises-exception``), a pandoc or Typst error or warning.
 """
 
 from __future__ import annotations
@@ -54,6 +66,7 @@ from derivations._atomic import write_bytes_atomically
 from derivations.i18n.catalog import load_catalog
 from derivations.i18n.figure_text import CATALOGS_VARIABLE
 
+from .. import catalogs as catalog_check
 from .. import run_notebooks
 from ..errors import BuildError, TranslationError
 from . import kernel_zygote
@@ -72,6 +85,7 @@ from .editions import (
     edition_copy,
     is_exercises,
 )
+from .inputs import check_images, check_total_size
 from .printable import prepare
 from .schedule import estimate, load_timings, save_timings
 from .translate import strip_translation_metadata, translate_notebook
@@ -250,11 +264,31 @@ def _kernels(args):
                 zygote.kill()
 
 
+def _check_catalog(po: Path, checked: dict) -> None:
+    """Refuse a catalog with a syntax error or a malformed translation (naming file and line).
+
+    The translators' own check (``python -m tools.catalogs check``) without
+    the untranslated entries: a translation that drops a placeholder, states
+    a number of its own or changes the math would make the Japanese PDF say
+    something the English does not.
+    """
+    if po in checked:
+        return
+    bad = catalog_check.problems(po, complete=False)
+    checked[po] = bad
+    if bad:
+        more = f" (and {len(bad) - 1} more)" if len(bad) > 1 else ""
+        raise TranslationError(
+            f"{run_notebooks.one_line(bad[0], 300)}{more}; see python -m tools.catalogs check"
+        )
+
+
 def _catalogs(paths: list[Path], langs: list[str], locale: Path) -> dict:
-    """Per notebook, the Japanese catalog (its own entries and the handout's words)."""
+    """Per notebook, the Japanese catalog (its own entries and the handout's words), checked."""
     if "ja" not in langs:
         return {}
-    found = {}
+    found: dict = {}
+    checked: dict = {}
     words = locale / "ja" / HANDOUT_CATALOG
     for path in paths:
         po = locale / "ja" / f"{path.stem}.po"
@@ -264,6 +298,7 @@ def _catalogs(paths: list[Path], langs: list[str], locale: Path) -> dict:
                     f"{path.name}: no Japanese catalog {_show(needed)} (run python -m tools.catalogs "
                     "update, then translate it; or build with --lang en)"
                 )
+            _check_catalog(needed, checked)
         try:
             found[path.name] = load_catalog([po, words])
         except (OSError, ValueError) as exc:
@@ -320,13 +355,20 @@ class _Done:
 
 def _load_all(args, paths: list[Path], out: Path) -> tuple[list, int]:
     """Every notebook read and checked before any runs: (notebooks, 0), or ([], failure code)."""
+    try:
+        check_total_size(paths)
+    except BuildError as exc:
+        for path in paths:
+            _remove_stale(out, path.stem)
+        return [], _fail(out, "notebooks", None, exc)
     notebooks = []
     for i, path in enumerate(paths, start=1):
         try:
             nb = run_notebooks.load(path)
+            check_images(nb, path.name, path.parent)
             if args.stored:
                 nb = prepare(nb, path.name, stored=True)
-        except run_notebooks.BadNotebook as exc:
+        except (run_notebooks.BadNotebook, BuildError) as exc:
             return [], _fail(out, f"[{i}/{len(paths)}] {path.name}", path.stem, exc)
         notebooks.append(nb)
     return notebooks, 0
@@ -360,6 +402,7 @@ def _typeset(plan: _Plan, path: Path, printable, edition: Edition, lang: str):
     """One edition of one notebook in one language: (Typst body, PDF bytes, pages)."""
     folder = _typ_folder(plan.typ_dir, lang, edition)
     source = folder / path.name  # the printable copy pandoc reads
+    check_images(printable, path.name, path.parent)  # fresh Markdown outputs, before pandoc
     run_notebooks.write_atomically(edition_copy(printable, edition), source)
     body = to_typst(source, folder, folder=path.parent)
     single = folder / f"{path.stem}.main.typ"
@@ -485,7 +528,9 @@ def _build(args, paths: list[Path], out: Path) -> int:
     try:
         catalogs = _catalogs(paths, args.lang, args.locale)
         words = {"en": WORDS, **({"ja": _japanese_words(catalogs)} if catalogs else {})}
-    except TranslationError as exc:
+    except TranslationError as exc:  # no notebook of this build gets a PDF: none is left stale
+        for path in paths:
+            _remove_stale(out, path.stem)
         return _fail(out, "translations", None, exc)
     plan = _Plan(args, paths, notebooks, out, catalogs, words)
     _stage(plan)
