@@ -29,9 +29,10 @@ from collections.abc import Callable, Sequence
 import sympy as sp
 
 from ._checks import shorten
+from ._fraction import split_fraction
 from ._poles import root_structures
 from ._root_separation import certified_simple_roots
-from .errors import InvalidArgumentError
+from .errors import InvalidArgumentError, NotExactError
 
 __all__ = ["by_pole_structure"]
 
@@ -78,13 +79,40 @@ def _critical_polynomials(fraction, consts) -> list[sp.Expr]:
             critical.append(sp.resultant(f.as_expr(), h.as_expr(), var))
     pieces: list[sp.Expr] = []
     for c in critical:
-        c = sp.fraction(sp.together(sp.sympify(c)))[0]
-        if not c.free_symbols:
-            continue
-        for piece, _ in sp.factor_list(c)[1]:
-            if piece.free_symbols and piece not in pieces:
+        for piece in _pieces(c):
+            if piece not in pieces:
                 pieces.append(piece)
     return pieces
+
+
+def _pieces(expr) -> list[sp.Expr]:
+    """The irreducible factors holding symbols of the numerator of ``expr``."""
+    c = sp.fraction(sp.together(sp.sympify(expr)))[0]
+    if not c.free_symbols:
+        return []
+    return [piece for piece, _ in sp.factor_list(c)[1] if piece.free_symbols]
+
+
+def _substitute(fraction, equation: sp.Expr, sym: sp.Symbol, value: sp.Expr):
+    """``fraction`` at ``sym = value``, a root of ``equation``.
+
+    A quadratic factor whose discriminant has ``equation`` as a factor has a
+    double root there; it is written as the square ``(z + b/2)^2`` so that
+    the double root is exact by construction (with radicals in ``value`` --
+    the critical gain of ``K/(s(s+1))`` -- the substituted coefficients do not
+    show it, and no zero test on them is cheap or certain).
+    """
+    var = fraction.var
+    mapping = {sym: value}
+    num = fraction.numerator.as_expr().subs(mapping)
+    den = sp.sympify(fraction.lead).subs(mapping)
+    for f, m in fraction.factors:
+        if f.degree() == 2 and sym in f.free_symbols and equation in _pieces(f.discriminant()):
+            _, b, _ = f.all_coeffs()  # monic
+            den *= (var + sp.radsimp(sp.together(b.subs(mapping))) / 2) ** (2 * m)
+        else:
+            den *= f.as_expr().subs(mapping) ** m
+    return split_fraction(num, den, var)
 
 
 def _solve(equation: sp.Expr, consts, prefer: Sequence[sp.Symbol]):
@@ -101,11 +129,15 @@ def _solve(equation: sp.Expr, consts, prefer: Sequence[sp.Symbol]):
                 f"the root structure is degenerate: {shorten(restored)} vanishes at the true values of "
                 "its constants; simplify the coefficients (e.g. sp.nsimplify) and try again"
             )
-        raise InvalidArgumentError(
+        raise NotExactError(
             f"cannot decide whether {shorten(restored)} is zero, which decides the pole structure; "
             "substitute numbers for its symbols"
         )
+    # a parameter inside a constant (T in exp(-T)) is never solved for: the
+    # generator standing for exp(-T) would not follow the substitution
+    inside = set().union(*(sp.sympify(v).free_symbols for v in consts.values.values()))
     order = [s for s in prefer if s in params] + sorted(params - set(prefer), key=str)
+    order = [s for s in order if s not in inside]
     for sym in order:
         if (
             not equation.is_polynomial(sym)
@@ -119,11 +151,63 @@ def _solve(equation: sp.Expr, consts, prefer: Sequence[sp.Symbol]):
         if any(isinstance(v, sp.CRootOf) for v in solutions):
             continue
         return [(sym, v) for v in solutions if sym not in v.free_symbols]
-    raise InvalidArgumentError(
+    degrees = [
+        str(sp.degree(equation, p)) if equation.is_polynomial(p) else "not polynomial"
+        for p in sorted(params, key=str)
+    ]
+    raise NotExactError(
         f"the pole structure changes where {shorten(restored)} = 0, which cannot be solved in "
         f"closed form for {', '.join(sorted(str(s) for s in params))} (degree "
-        f"{max(sp.degree(equation, p) for p in params)}); substitute numbers for them"
+        f"{', '.join(degrees)}); substitute numbers for them (or evaluate the loop numerically "
+        "with derivations.evaluate_sequence at given values)"
     )
+
+
+def _shown(expr, consts) -> sp.Expr:
+    """``expr`` for a message: constants restored, real stand-ins under their users' names."""
+    expr = consts.restore(sp.sympify(expr))
+    return expr.xreplace(
+        {d: sp.Symbol(d.name) for d in expr.free_symbols if isinstance(d, sp.Dummy)}
+    )
+
+
+def _check_no_parametric_radical(value: sp.Expr, sym: sp.Symbol, consts) -> None:
+    """Refuse a special case ``sym = value`` whose value is a radical of other parameters.
+
+    At such a point (the gain of a double pole, ``K = K_c(T)``, with ``T``
+    symbolic) the remaining structure questions are equations in radicals of
+    the other parameters and of ``exp(-T)``: sympy's generic algebra on them
+    runs for minutes and still cannot decide them.  Radicals of constants
+    alone (``T`` a number) are fine.
+    """
+    radicals = [
+        p
+        for p in sp.sympify(value).atoms(sp.Pow)
+        if not p.exp.is_Integer and (p.base.free_symbols - consts.symbols)
+    ]
+    if radicals:
+        raise NotExactError(
+            f"the pole structure changes at {sym.name} = {shorten(_shown(value, consts))}, a "
+            f"radical of {', '.join(sorted(str(s.name) for s in value.free_symbols - consts.symbols))}; "
+            f"the regimes there cannot be decided exactly while they are symbolic. Substitute "
+            "numbers for the parameters other than the gain (each gives an exact Piecewise in "
+            "the gain), or evaluate numerically with derivations.evaluate_sequence"
+        )
+
+
+def _radicals_as_generators(value: sp.Expr, consts) -> sp.Expr:
+    """``value`` with each radical of constants (``sqrt((1 - e^-1)^3)``) a new generator.
+
+    The special case's algebra then stays in the polynomial ring over the
+    generators instead of sympy's slow ``EX`` domain; its signs are decided
+    on the true values, as for every generator.
+    """
+    radicals = {
+        p: consts._generator(consts.restore(p), "R")
+        for p in sp.sympify(value).atoms(sp.Pow)
+        if not p.exp.is_Integer and p.free_symbols
+    }
+    return value.xreplace(radicals) if radicals else value
 
 
 def by_pole_structure(
@@ -169,7 +253,9 @@ def by_pole_structure(
     branches: list[tuple[sp.Expr, sp.Basic]] = []
     for equation in _critical_polynomials(fraction, consts):
         for sym, value in _solve(equation, consts, prefer):
-            special = fraction.subs({sym: value})
+            _check_no_parametric_radical(value, sym, consts)
+            value = _radicals_as_generators(value, consts)
+            special = _substitute(fraction, equation, sym, value)
             result = by_pole_structure(
                 compute,
                 special,
