@@ -13,7 +13,7 @@ from dataclasses import dataclass
 
 import sympy as sp
 
-__all__ = ["Fraction", "split_fraction"]
+__all__ = ["Fraction", "split_cancelling", "split_fraction"]
 
 
 @dataclass(frozen=True)
@@ -106,11 +106,7 @@ def _monic_factors(expr, var):
 
 
 def split_fraction(numerator, denominator, var) -> Fraction:
-    """Split ``numerator / denominator`` (polynomials in ``var``, any form) into a :class:`Fraction`.
-
-    The denominator is factored piece by piece (a power stays a power);
-    each denominator factor is divided out of the numerator as often as it
-    divides exactly.
+    """Split ``numerator / denominator`` into a :class:`Fraction` (see :func:`split_cancelling`).
 
     >>> import sympy as sp
     >>> z = sp.Symbol('z')
@@ -118,26 +114,46 @@ def split_fraction(numerator, denominator, var) -> Fraction:
     >>> F.numerator.as_expr(), F.lead, [(f.as_expr(), m) for f, m in F.factors]
     (1, 1, [(z - 1, 1), (z**2 + 1, 3)])
     """
+    return split_cancelling(numerator, denominator, var)[0]
+
+
+def split_cancelling(numerator, denominator, var) -> tuple[Fraction, list]:
+    """``(Fraction, cancelled)``: the fraction in lowest terms and the factors cancelled.
+
+    The denominator is factored piece by piece (a power stays a power);
+    each denominator factor is divided out of the numerator as often as it
+    divides exactly.  ``cancelled`` lists ``(monic factor, multiplicity)``
+    of the common factors removed (the modes hidden from input-output).
+
+    >>> import sympy as sp
+    >>> z = sp.Symbol('z')
+    >>> F, gone = split_cancelling((z - 2) * (z - 1), (z - 1)**2 * (z - 2), z)
+    >>> [(f.as_expr(), m) for f, m in F.factors], [(f.as_expr(), m) for f, m in gone]
+    ([(z - 1, 1)], [(z - 2, 1), (z - 1, 1)])
+    """
     lead, factors = _monic_factors(denominator, var)
     num = sp.Poly(sp.expand(numerator), var)
     if num.is_zero:
-        return Fraction(num, sp.Integer(1), (), var)
+        return Fraction(num, sp.Integer(1), (), var), []
     field = _common_field([num] + [f for f, _ in factors])
     num = num.set_domain(field)
-    kept = []
+    kept, cancelled = [], []
     for f, m in factors:
         f_field = f.set_domain(field)
+        removed = 0
         while m:
             q, r = num.div(f_field)
             if not r.is_zero:
                 break
-            num, m = q, m - 1
+            num, m, removed = q, m - 1, removed + 1
         if m:
             kept.append((f, m))
+        if removed:
+            cancelled.append((f, removed))
     lead = sp.cancel(lead)
     num_expr = sp.expand(num.as_expr())
     # keep the numerator's coefficients free of the lead's denominators
-    return Fraction(sp.Poly(num_expr, var), lead, tuple(kept), var)
+    return Fraction(sp.Poly(num_expr, var), lead, tuple(kept), var), cancelled
 
 
 def _common_field(polys):

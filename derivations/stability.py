@@ -427,11 +427,17 @@ def stable_interval(poly, z, param):
     Interval.open(0, 2/T)
     >>> stable_interval(z**3 - z**2 + g*T, z, g)     # two samples of delay
     Interval.open(0, (-1/2 + sqrt(5)/2)/T)
+
+    A ``Piecewise`` polynomial (one per regime of a symbolic plant
+    parameter, from :func:`~derivations.characteristic_polynomial`) gives a
+    ``Piecewise`` of sets with the same conditions.
     """
     z = _checks.as_symbol(z, "z")
     param = _checks.as_symbol(param, "param")
     if param == z:
         raise InvalidArgumentError(f"param must be a symbol other than z = {z}")
+    if isinstance(poly, sp.Piecewise):  # one polynomial per regime (a symbolic damping ratio)
+        return sp.Piecewise(*((stable_interval(p, z, param), cond) for p, cond in poly.args))
     P = _checks.exact(poly, "poly")
     _checks.as_polynomial(P, z, "poly")  # validates only: Poly rewrites exp coefficients
     P = sp.expand(P)  # (exp(-1/10) as exp(1/10)^-1 ...), which multiplies the generators
