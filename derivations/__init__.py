@@ -9,7 +9,10 @@ The package has three layers, each a folder:
   test); :func:`bilinear` (w-plane polynomial); :func:`routh_array`,
   :func:`hurwitz_matrix`, :func:`hurwitz_minors`, :func:`hurwitz_conditions`
   (Routh--Hurwitz in w); :func:`stable_interval`, :func:`is_schur_stable`
-  (the exact stable set); :func:`inverse_z`, :func:`step_response` (exact
+  (the exact stable set); :func:`final_value`, :func:`system_type`,
+  :func:`error_constants`, :func:`steady_state_error`,
+  :func:`disturbance_offset`, :func:`response` (steady state and responses
+  to other inputs); :func:`inverse_z`, :func:`step_response` (exact
   sequences in real form, or as sums over roots), :func:`evaluate_sequence`
   (their numbers at any precision); :func:`to_control`, :func:`from_control`
   (python-control in both directions); :func:`step_metrics` (rise and settling time,
@@ -58,6 +61,15 @@ from .jury import jury_conditions, jury_table
 from .numeric import evaluate_sequence
 from .routh import hurwitz_conditions, hurwitz_matrix, hurwitz_minors, routh_array
 from .stability import is_schur_stable, stable_interval
+from .steady_state import (
+    ErrorConstants,
+    disturbance_offset,
+    error_constants,
+    final_value,
+    response,
+    steady_state_error,
+    system_type,
+)
 from .step import step_response
 from .zoh import zoh_discretize
 
@@ -114,6 +126,7 @@ __all__ = [
     "DID_NOT_RISE",
     "DID_NOT_SETTLE",
     "DecodeError",
+    "ErrorConstants",
     "Estimate",
     "Identification",
     "IdentificationError",
@@ -137,7 +150,10 @@ __all__ = [
     "characteristic_polynomial",
     "closed_loop",
     "difference_equation",
+    "disturbance_offset",
+    "error_constants",
     "evaluate_sequence",
+    "final_value",
     "from_control",
     "hurwitz_conditions",
     "hurwitz_matrix",
@@ -150,12 +166,15 @@ __all__ = [
     "load_run",
     "predicted_limit_cycle",
     "recompute_table8",
+    "response",
     "routh_array",
     "simulate",
     "simulate_run",
     "stable_interval",
+    "steady_state_error",
     "step_metrics",
     "step_response",
+    "system_type",
     "to_control",
     "zoh_discretize",
 ]
