@@ -12,7 +12,9 @@ The package has three layers, each a folder:
   (the exact stable set); :func:`final_value`, :func:`system_type`,
   :func:`error_constants`, :func:`steady_state_error`,
   :func:`disturbance_offset`, :func:`response` (steady state and responses
-  to other inputs); :func:`inverse_z`, :func:`step_response` (exact
+  to other inputs); :func:`intersample_response`,
+  :func:`modified_pulse_transfer` (the output between samples);
+  :func:`inverse_z`, :func:`step_response` (exact
   sequences in real form, or as sums over roots), :func:`evaluate_sequence`
   (their numbers at any precision); :func:`to_control`, :func:`from_control`
   (python-control in both directions); :func:`step_metrics` (rise and settling time,
@@ -56,6 +58,7 @@ from .errors import (
     ServoZError,
     UnitCircleRootError,
 )
+from .intersample import intersample_response, modified_pulse_transfer
 from .inverse_z import inverse_z
 from .jury import jury_conditions, jury_table
 from .numeric import evaluate_sequence
@@ -159,11 +162,13 @@ __all__ = [
     "hurwitz_matrix",
     "hurwitz_minors",
     "identify",
+    "intersample_response",
     "inverse_z",
     "is_schur_stable",
     "jury_conditions",
     "jury_table",
     "load_run",
+    "modified_pulse_transfer",
     "predicted_limit_cycle",
     "recompute_table8",
     "response",
