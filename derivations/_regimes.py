@@ -156,8 +156,8 @@ def _solve(equation: sp.Expr, consts, prefer: Sequence[sp.Symbol]):
         for p in sorted(params, key=str)
     ]
     raise NotExactError(
-        f"the pole structure changes where {shorten(restored)} = 0, which cannot be solved in "
-        f"closed form for {', '.join(sorted(str(s) for s in params))} (degree "
+        f"the pole structure changes where {shorten(_shown(equation, consts))} = 0, which cannot "
+        f"be solved in closed form for {', '.join(sorted(s.name for s in params))} (degree "
         f"{', '.join(degrees)}); substitute numbers for them (or evaluate the loop numerically "
         "with derivations.evaluate_sequence at given values)"
     )
