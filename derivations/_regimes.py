@@ -144,10 +144,17 @@ def _solve(equation: sp.Expr, consts, prefer: Sequence[sp.Symbol]):
             or not 1 <= sp.degree(equation, sym) <= _MAX_SOLVE_DEGREE
         ):
             continue
-        try:
-            solutions = sp.solve(equation, sym)
-        except NotImplementedError:
-            continue
+        if sp.degree(equation, sym) == 2 and equation.free_symbols & consts.symbols:
+            # the quadratic formula: sp.solve simplifies its radicals over the
+            # generators, which costs a second for no gain
+            a, b, c = sp.Poly(equation, sym).all_coeffs()
+            root = sp.sqrt(sp.expand(b**2 - 4 * a * c))
+            solutions = [(-b - root) / (2 * a), (-b + root) / (2 * a)]
+        else:
+            try:
+                solutions = sp.solve(equation, sym)
+            except NotImplementedError:
+                continue
         if any(isinstance(v, sp.CRootOf) for v in solutions):
             continue
         return [(sym, v) for v in solutions if sym not in v.free_symbols]
