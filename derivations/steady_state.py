@@ -81,16 +81,44 @@ def _order_at_one(fraction, z) -> int:
 
 
 def _limit_at_one(F, z, name="F") -> sp.Expr:
-    """``lim_{z->1} F(z)`` of a rational ``F``: exact, ``oo`` (in modulus) at a pole."""
-    fraction, consts = _lowest_terms(F, z, name)
-    if fraction.numerator.is_zero:
+    """``lim_{z->1} F(z)`` of a rational ``F``: exact, ``oo`` (in modulus) at a pole.
+
+    Factors ``z - 1`` are divided out of numerator and denominator while both
+    vanish at 1 (polynomial division over the constants' generators: no
+    factoring).  A value at 1 that is zero only through a relation the
+    generators do not know (certified numerically, not structurally) is
+    refused rather than guessed.
+    """
+    (Fa,), consts = abstract_constants([F], variables={z})
+    num, den = sp.fraction(sp.together(Fa))
+    if not (num.is_polynomial(z) and den.is_polynomial(z)):
+        raise InvalidArgumentError(
+            f"{name} = {_checks.shorten(F)} is not a rational function of {z}"
+        )
+    N, D = sp.Poly(sp.expand(num), z), sp.Poly(sp.expand(den), z)
+    if N.is_zero:
         return sp.Integer(0)
-    if _order_at_one(fraction, z) > 0:
-        return sp.oo
-    value = sp.cancel(
-        fraction.numerator.as_expr().subs(z, 1) / fraction.denominator_expr().subs(z, 1)
-    )
-    return consts.restore(value)
+    one = sp.Poly(z - 1, z)
+    while sp.expand(D.eval(1)) == 0:
+        if sp.expand(N.eval(1)) != 0:
+            _certainly_nonzero(N.eval(1), consts, F)
+            return sp.oo
+        N, D = N.quo(one), D.quo(one)
+    d1, n1 = D.eval(1), N.eval(1)
+    _certainly_nonzero(d1, consts, F)
+    return consts.restore(sp.cancel(n1 / d1))
+
+
+def _certainly_nonzero(value, consts, F) -> None:
+    """Refuse a constant value at 1 not proved nonzero (with parameters: generic, nonzero)."""
+    if consts.restore(value).free_symbols:
+        return  # a polynomial in the parameters, not identically zero: the generic value
+    if consts.is_nonzero(value) is not True:
+        raise NotExactError(
+            f"cannot prove that {_checks.shorten(consts.restore(value))} (a value at z = 1 of "
+            f"{_checks.shorten(F)}) is nonzero, which decides the limit; simplify the constants "
+            "(e.g. sp.nsimplify) or substitute numbers"
+        )
 
 
 def _stability_condition(poly: sp.Expr, z: sp.Symbol, what: str, param=None, prefer=()):
