@@ -6,8 +6,8 @@ Control Systems*, 2nd ed., §3-5).
 
 **Internal stability.**  A mode of ``C`` or ``G`` that cancels in the product
 ``C G`` is invisible in ``H`` but still in the loop (Franklin--Powell--Workman,
-*Digital Control of Dynamic Systems*, 3rd ed., §7.5; Åström--Wittenmark,
-*Computer-Controlled Systems*, 3rd ed., §5.2).  The polynomial of the whole
+*Digital Control of Dynamic Systems*, 3rd ed.; Åström--Wittenmark,
+*Computer-Controlled Systems*, 3rd ed., on internal stability).  The polynomial of the whole
 loop is ``D_C D_G + N_C N_G = c(z) (D + N)`` with ``c`` the cancelled common
 factors.  :func:`characteristic_polynomial` returns ``D + N`` times the
 cancelled factors that are *not provably* strictly inside the unit circle

@@ -9,11 +9,11 @@ held inputs, so ``y(kT + theta)``, ``0 <= theta < T``, is a sequence in
     ``Y(z, theta) = G(z, theta) z^-d U(z)``,
     ``G(z, theta) = (1 - z^-1) Z{ h(kT + theta) }``,
 
-``h`` the step response of ``G(s)`` (Jury's modified z-transform: Ogata,
-*Discrete-Time Control Systems*, 2nd ed., §3-? on the response between
-sampling instants; Franklin--Powell--Workman, *Digital Control of Dynamic
-Systems*, 3rd ed., §4.4; Åström--Wittenmark, *Computer-Controlled
-Systems*, 3rd ed., §2.3).  ``h`` comes from the partial fractions of
+``h`` the step response of ``G(s)`` (the modified z-transform: E. I. Jury,
+*Theory and Application of the z-Transform Method*, Wiley 1964;
+Franklin--Powell--Workman, *Digital Control of Dynamic Systems*, 3rd ed.;
+Åström--Wittenmark, *Computer-Controlled Systems*, 3rd ed., on the
+response between samples).  ``h`` comes from the partial fractions of
 ``G(s)/s`` over the explicit poles of ``G``; each term
 ``A t^(j-1) e^(p t)/(j-1)!`` sampled at ``t = kT + theta`` is a polynomial in
 ``k`` times ``(e^(pT))^k``, whose z-transform is rational.  The sequence is

@@ -18,9 +18,9 @@
   impulse or any rational ``R(z)``.
 
 References: Ogata, *Discrete-Time Control Systems*, 2nd ed., §2-3 (final
-value theorem) and §4-3 (steady-state error analysis, static position,
+value theorem) and §4-4 (transient and steady-state response analysis: static position,
 velocity and acceleration error constants); Franklin--Powell--Workman,
-*Digital Control of Dynamic Systems*, 3rd ed., §7.2 (system type).
+*Digital Control of Dynamic Systems*, 3rd ed. (system type).
 """
 
 from __future__ import annotations
@@ -233,7 +233,7 @@ def system_type(L, z) -> int:
     Notes
     -----
     Franklin--Powell--Workman, *Digital Control of Dynamic Systems*, 3rd
-    ed., §7.2; Ogata, *Discrete-Time Control Systems*, 2nd ed., §4-3.
+    ed.; Ogata, *Discrete-Time Control Systems*, 2nd ed., §4-4.
 
     Examples
     --------
@@ -259,7 +259,7 @@ def error_constants(L, z, T) -> ErrorConstants:
 
     Notes
     -----
-    Ogata, *Discrete-Time Control Systems*, 2nd ed., §4-3 (with
+    Ogata, *Discrete-Time Control Systems*, 2nd ed., §4-4 (with
     ``(1 - z^-1)/T = (z - 1)/(T z)``).
 
     Examples
@@ -300,7 +300,7 @@ def steady_state_error(C, G, z, T, input: str = "step", *, param=None):
     keeps unstable cancelled modes), exactly; then
     ``e(oo) = lim (z - 1) R(z) / (1 + C G)`` -- ``1/(1 + Kp)`` for the step
     ``1``, ``1/Kv`` for the ramp ``t`` and ``1/Ka`` for the parabola
-    ``t^2/2`` (Ogata §4-3).
+    ``t^2/2`` (Ogata §4-4).
 
     Parameters
     ----------
