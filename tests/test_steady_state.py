@@ -215,3 +215,18 @@ def test_ramp_error_is_one_over_kv_and_matches_the_recursion(loop):
     E = Ts * z / (z - 1) ** 2 / (1 + gain * G)
     tail = sequence(E, z, 1500)[-1]
     assert abs(tail - mpmath.mpf(sp.N(e, 40))) < mpmath.mpf(10) ** -10
+
+
+def test_bad_input_is_refused_with_the_argument_named():
+    from derivations import InvalidTypeError, intersample_response
+
+    with pytest.raises(InvalidTypeError, match="F"):
+        final_value("z/(z - 1)", z)  # strings are never evaluated
+    with pytest.raises(InvalidTypeError, match="input"):
+        response(half / (z - half), z, k, ["step"])
+    with pytest.raises(InvalidTypeError, match="param"):
+        final_value(z / (z - half), z, param="g")
+    with pytest.raises(InvalidArgumentError, match="rational"):
+        system_type(sp.exp(z), z)
+    with pytest.raises(InvalidArgumentError):
+        intersample_response(1 / s, s, 1, z, 1, k, sp.Symbol("theta"), delay=-1)
