@@ -455,6 +455,10 @@ def stable_interval(poly, z, param):
     Interval.open(0, 2/T)
     >>> stable_interval(z**3 - z**2 + g*T, z, g)     # two samples of delay
     Interval.open(0, (-1/2 + sqrt(5)/2)/T)
+
+    A ``Piecewise`` polynomial (one per regime of a symbolic plant
+    parameter, from :func:`~derivations.characteristic_polynomial`) gives a
+    ``Piecewise`` of sets with the same conditions.
     """
     z = _checks.as_symbol(z, "z")
     param = _checks.as_symbol(param, "param")
@@ -466,6 +470,8 @@ def stable_interval(poly, z, param):
             f"reals: declare {param} without integer=True and intersect the result with "
             "sp.S.Integers"
         )
+    if isinstance(poly, sp.Piecewise):  # one polynomial per regime (a symbolic damping ratio)
+        return sp.Piecewise(*((stable_interval(p, z, param), cond) for p, cond in poly.args))
     P = _checks.exact(poly, "poly")
     P = sp.expand(P)  # not Poly: it rewrites exp(-1/10) as exp(1/10)^-1 (more generators)
     _checks.check_polynomial(P, z, "poly", expanded=True)  # validates only
