@@ -43,13 +43,13 @@ def _hold_kernels(A: sp.Symbol, z: sp.Symbol, T: sp.Expr, count: int) -> list[sp
     return kernels
 
 
-def _split_delay(G: sp.Expr, s: sp.Symbol, T: sp.Expr) -> tuple[sp.Expr, int]:
-    """Separate a transport delay ``exp(-L s)`` (L a whole number of periods)."""
+def _split_delay(G: sp.Expr, s: sp.Symbol, T: sp.Expr) -> tuple[sp.Expr, sp.Expr]:
+    """Separate a transport delay ``exp(-L s)``: the rational part and ``L/T``."""
     exps = [e for e in G.atoms(sp.exp) if s in e.free_symbols]
     if not exps:
-        return G, 0
+        return G, sp.Integer(0)
     rational = G
-    samples = 0
+    samples = sp.Integer(0)
     for e in exps:
         exponent = sp.expand(e.args[0])
         coeff = exponent.coeff(s)
@@ -61,20 +61,66 @@ def _split_delay(G: sp.Expr, s: sp.Symbol, T: sp.Expr) -> tuple[sp.Expr, int]:
                 f"G contains {e}, a time advance (negative delay L = {shorten(-coeff)}): "
                 "the plant is not causal and has no pulse transfer function"
             )
-        if not (n.is_integer and n.is_nonnegative):
-            raise InvalidArgumentError(
-                f"G contains the delay {e}: L/T = {n} is not a whole number of samples. "
-                f"A fractional delay needs the modified z-transform, which "
-                f"zoh_discretize does not implement; split L = (n + m) T with an "
-                f"integer n and approximate, or choose T so that L/T is an integer"
-            )
         rational = rational.subs(e, 1)
-        samples += int(n)
+        samples += n
     if sp.simplify(G - rational * sp.exp(-samples * T * s)) != 0:
         raise InvalidArgumentError(
             f"the delay in G = {G} must be a factor exp(-L*s) of the whole plant"
         )
     return rational, samples
+
+
+def _whole_and_fraction(samples: sp.Expr, fraction, T: sp.Expr) -> tuple[int, sp.Expr]:
+    """``L/T = d + lam``: the whole samples ``d`` and the fraction ``0 <= lam < 1``.
+
+    A number is split by ``floor``; a symbolic ``L/T`` must be ``d + fraction``
+    with ``fraction`` the symbol the caller declared to lie in ``[0, 1)``.
+    """
+    if fraction is None and samples.is_number:
+        d = int(sp.floor(samples))
+        return d, sp.nsimplify(samples - d) if samples.has(sp.Float) else samples - d
+    rest = sp.simplify(samples - fraction) if fraction is not None else None
+    if rest is None or not (rest.is_integer and rest.is_nonnegative):
+        hint = (
+            f"L/T - {fraction} = {rest} is not a whole number"
+            if fraction is not None
+            else f"L/T = {shorten(samples)} is not a number"
+        )
+        raise InvalidArgumentError(
+            f"cannot split the delay exp(-L*s), L = {shorten(samples * T)}, into whole samples "
+            f"and a fraction ({hint}): the modified z-transform needs L = (d + lam)*T with a "
+            "whole d >= 0 and 0 <= lam < 1; write L so and pass delay_fraction=lam"
+        )
+    return int(rest), fraction
+
+
+def _check_fraction(fraction):
+    """``delay_fraction``: None or a real symbol (its range [0, 1) is the caller's statement)."""
+    if fraction is None:
+        return None
+    fraction = _checks.as_symbol(fraction, "delay_fraction")
+    if fraction.is_real is False or fraction.is_negative:
+        raise InvalidArgumentError(
+            f"delay_fraction = {fraction} must be a real symbol with 0 <= {fraction} < 1"
+        )
+    return fraction
+
+
+def _shifted_coefficients(a: list, base: sp.Expr, shift: sp.Expr, T: sp.Expr) -> list:
+    """Laurent coefficients of ``F(s) e^{shift s T}`` at a pole from those of ``F``.
+
+    ``a[j-1]`` is the coefficient of ``(s - p)^-j`` (j = 1..m) and ``base`` is
+    ``e^{shift p T}``; with ``e^{shift s T} = base sum_l (shift T)^l/l! (s-p)^l``
+    the new coefficient of ``(s - p)^-(l+1)`` is
+    ``base sum_{j >= l} a[j] (shift T)^(j-l)/(j-l)!``.  The residues of
+    ``F(s) e^{shift s T} z/(z - e^{sT})`` are then those of the unshifted
+    sum with these coefficients: the modified z-transform reuses every kernel.
+    """
+    m = len(a)
+    return [
+        base * sp.Add(*(a[j] * (shift * T) ** (j - l) / sp.factorial(j - l) for j in range(l, m)))
+        for l in range(m)
+    ]
 
 
 def _to_poly(expr, gens, J, domain) -> sp.Poly:
@@ -104,8 +150,12 @@ def _piece_numerator(a, m, value, kernels, gens, J, i_squared):
     return _reduce_i(total * z_poly, i_squared)
 
 
-def _zoh_strictly_proper(fraction, roots, z, T, consts):
+def _zoh_strictly_proper(fraction, roots, z, T, consts, shift=None):
     """(1 - 1/z) Z[F(s)]: numerator (a Poly in z and the generators) and denominator factors.
+
+    With ``shift = mu`` it is ``(1 - 1/z) sum_n f((n + mu) T) z^-n`` instead
+    (the modified z-transform, Åström--Wittenmark §2.3; residues of
+    ``F(s) e^{mu s T} z/(z - e^{sT})``), see :func:`_shifted_coefficients`.
 
     Pieces are summed in polynomial arithmetic over Q, the generators as
     variables and the imaginary unit as a variable J reduced by J^2 = -1:
@@ -120,6 +170,8 @@ def _zoh_strictly_proper(fraction, roots, z, T, consts):
         if how.summed:
             raise _symbolic_factor_error(fraction, consts)
         exponents += [r * T for r in how.real + how.complex] + [u * T for u, _ in how.pairs]
+    if shift is not None:
+        exponents += [shift * e for e in exponents]
     consts.add_exponents([consts.restore(e) for e in exponents])
     items = []  # (a_j list, value of e^{pT}, m, (E, C, S) for a pair or None)
     for index, ((_, m), how) in enumerate(zip(fraction.factors, roots)):
@@ -128,6 +180,9 @@ def _zoh_strictly_proper(fraction, roots, z, T, consts):
         )
         for root in how.real + how.complex:
             a = [consts.abstract(sp.expand(_value_at(c, root))) for c in coeffs]
+            if shift is not None:
+                base = consts.abstract(sp.exp(shift * consts.restore(root) * T))
+                a = _shifted_coefficients(a, base, shift, T)
             items.append((a, consts.abstract(sp.exp(consts.restore(root) * T)), m, None))
         for u, v in how.pairs:
             a = [
@@ -138,6 +193,12 @@ def _zoh_strictly_proper(fraction, roots, z, T, consts):
             E = consts.abstract(sp.exp(u0 * T))
             C = consts.abstract(sp.cos(v0 * T))
             S = consts.abstract(sp.sin(v0 * T))
+            if shift is not None:
+                base = consts.abstract(sp.exp(shift * u0 * T)) * (
+                    consts.abstract(sp.cos(shift * v0 * T))
+                    + sp.I * consts.abstract(sp.sin(shift * v0 * T))
+                )
+                a = _shifted_coefficients(a, base, shift, T)
             items.append((a, E * (C + sp.I * S), m, (E, C, S)))
     J = sp.Dummy("J")
     symbols = set()
@@ -258,7 +319,12 @@ def _tidy_coefficient(c: sp.Expr) -> sp.Expr:
 
 
 def _assemble(
-    num: dict, den_factors: list[sp.Expr], feedthrough: sp.Expr, delay: int, z: sp.Symbol
+    num: dict,
+    den_factors: list[sp.Expr],
+    feedthrough: sp.Expr,
+    delay: int,
+    z: sp.Symbol,
+    factor_limit: int = _FACTOR_LIMIT,
 ) -> sp.Expr:
     """``(feedthrough + num/den) / z^delay`` with a factored, monic denominator.
 
@@ -275,7 +341,7 @@ def _assemble(
     sizes = {power: len(poly.terms()) for power, (poly, _) in num.items()}
     numerator = sp.Add(
         *(
-            (_tidy_coefficient(c) if sizes.get(power, 0) <= _FACTOR_LIMIT else c) * z**power
+            (_tidy_coefficient(c) if sizes.get(power, 0) <= factor_limit else c) * z**power
             for power, c in coefficients.items()
         )
     )
@@ -284,7 +350,7 @@ def _assemble(
     return numerator / (den * z**delay)
 
 
-def zoh_discretize(G, s, z, T, delay=0):
+def zoh_discretize(G, s, z, T, delay=0, *, delay_fraction=None):
     r"""Exact ZOH pulse transfer function ``(1 - z^-1) Z[G(s)/s] z^-delay``.
 
     Parameters
@@ -292,14 +358,23 @@ def zoh_discretize(G, s, z, T, delay=0):
     G : Expr
         A proper rational function of ``s`` (any poles: at zero, repeated,
         complex; a direct feed-through term; symbolic coefficients), optionally
-        times a transport delay ``exp(-L*s)`` with ``L`` a whole number of
-        periods.
+        times a transport delay ``exp(-L*s)``, any ``L >= 0``.  With
+        ``L = (d + lam) T``, ``d`` whole and ``0 < lam < 1``, the result is the
+        modified z-transform ``z^-(d+1) (1 - z^-1) sum_n f((n + 1 - lam) T) z^-n``
+        of the step response ``f`` (Åström--Wittenmark, *Computer-Controlled
+        Systems*, 3rd ed., §2.3; Franklin--Powell--Workman §4.3.4).
     s, z : Symbol
         Laplace and z-transform variables.
     T : Expr
         Sampling period: a positive number or a symbol declared positive.
     delay : int
         Extra whole samples of delay (e.g. one sample of computation delay).
+    delay_fraction : Symbol, optional
+        For a symbolic ``L``: the symbol ``lam`` with ``L = (d + lam) T``;
+        passing it states ``0 <= lam < 1`` (SymPy has no assumption for
+        that range).  A plant with a direct feed-through gets a
+        ``Piecewise`` with its own branch at ``lam = 0``.  Numeric ``L/T``
+        needs no keyword: it is split by ``floor``.
 
     Returns
     -------
@@ -311,8 +386,8 @@ def zoh_discretize(G, s, z, T, delay=0):
     ------
     ValueError
         ``T <= 0``, a negative delay, an improper or non-rational ``G``, a
-        delay ``exp(-L s)`` with ``L/T`` not a whole number (that needs the
-        modified z-transform, which is not implemented), non-finite numbers.
+        symbolic delay ``exp(-L s)`` not written ``L = (d + lam) T`` with
+        ``delay_fraction=lam``, non-finite numbers.
     TypeError
         A non-integer ``delay`` or arguments that are not SymPy objects.
 
@@ -331,16 +406,20 @@ def zoh_discretize(G, s, z, T, delay=0):
     T/(z*(z - 1))
     >>> zoh_discretize(1/(s + 1), s, z, sp.log(2))   # pole e^{-T} = 1/2
     1/(2*(z - 1/2))
+    >>> zoh_discretize(sp.exp(-s/20)/s, s, z, sp.Rational(1, 10))  # half a sample
+    (z/20 + 1/20)/(z*(z - 1))
     """
     s = _checks.as_symbol(s, "s")
     z = _checks.as_symbol(z, "z")
     T = _checks.check_period(_checks.exact(T, "T"))
     delay = _checks.check_delay(delay)
+    fraction_symbol = _check_fraction(delay_fraction)
     G = _checks.exact(G, "G")
     if z in G.free_symbols:
         raise InvalidArgumentError(f"G = {G} contains {z}; it must be a function of {s} only")
     _checks.check_contains(G, s, "G")
-    G, transport = _split_delay(G, s, T)
+    G, samples = _split_delay(G, s, T)
+    transport, fraction = _whole_and_fraction(samples, fraction_symbol, T)
     num, den = _checks.as_rational_function(G, s, "G")
     if num.degree() > den.degree():
         raise InvalidArgumentError(
@@ -351,20 +430,47 @@ def zoh_discretize(G, s, z, T, delay=0):
     remainder = sp.expand(num.as_expr() - feedthrough * den.as_expr())
 
     total_delay = delay + transport
-    (remainder, denominator, feedthrough), restore = _checks.real_symbols(
-        [remainder, sp.expand(den.as_expr() * s), feedthrough], exclude={s}
-    )
-    (remainder, denominator, feedthrough), consts = abstract_constants(
-        [remainder, denominator, feedthrough], variables={s}
-    )
+    if fraction != 0:
+        if feedthrough != 0 and not fraction.is_number:
+            # lam = 0 is the ordinary ZOH: D u(k) rather than D u(k - 1)
+            at_zero = _zoh_rational(remainder, den, feedthrough, s, z, T, total_delay)
+            at_fraction = _fractional_zoh(
+                remainder, den, feedthrough, s, z, T, total_delay, fraction
+            )
+            return sp.Piecewise((at_zero, sp.Eq(fraction, 0)), (at_fraction, True))
+        return _fractional_zoh(remainder, den, feedthrough, s, z, T, total_delay, fraction)
+    return _zoh_rational(remainder, den, feedthrough, s, z, T, total_delay)
+
+
+def _fractional_zoh(remainder, den, feedthrough, s, z, T, total_delay, fraction):
+    """ZOH with the delay ``(total_delay + fraction) T``, ``0 < fraction < 1``.
+
+    The sample ``k`` of the step response is ``f(kT - fraction T)``, zero at
+    ``k = 0``: one more whole sample and the shift ``1 - fraction``; the
+    feed-through ``D`` arrives one sample late, ``D z^-1``.
+    """
+    return _zoh_rational(remainder, den, feedthrough, s, z, T, total_delay + 1, shift=1 - fraction)
+
+
+def _zoh_rational(remainder, den, feedthrough, s, z, T, total_delay, shift=None):
+    """``feedthrough + (1 - z^-1) Z_shift[remainder/(den s)]`` over ``z^total_delay``."""
+    exprs = [remainder, sp.expand(den.as_expr() * s), feedthrough]
+    if shift is not None:
+        exprs.append(shift)
+    exprs, restore = _checks.real_symbols(exprs, exclude={s})
+    if shift is not None:
+        shift = exprs.pop()
+    (remainder, denominator, feedthrough), consts = abstract_constants(exprs, variables={s})
     if sp.expand(remainder) == 0:
         return (consts.restore(feedthrough) / z**total_delay).xreplace(restore.mapping)
     fraction = split_fraction(remainder, denominator, s)
     _check_size(fraction, consts)
 
     def compute(frac, roots):
-        n, factors = _zoh_strictly_proper(frac, roots, z, T, consts)
-        return _assemble(n, factors, feedthrough, total_delay, z)
+        n, factors = _zoh_strictly_proper(frac, roots, z, T, consts, shift=shift)
+        # a shift doubles the generators (e^{mu p T}): factor only short coefficients
+        limit = _FACTOR_LIMIT if shift is None else _FACTOR_LIMIT // 6
+        return _assemble(n, factors, feedthrough, total_delay, z, limit)
 
     try:
         result = by_pole_structure(

@@ -40,7 +40,9 @@ Tfree = sp.Symbol("Tfree")  # not declared positive
         (dict(delay="1"), TypeError, "non-negative integer"),
         (dict(G=s**2 / (s + 1)), ValueError, "improper"),
         (dict(G=sp.sin(s) / s), ValueError, "not a rational function"),
-        (dict(G=sp.exp(-T * s / 3) / s), ValueError, "modified z-transform"),
+        # exp(-T s/3) is a fractional delay, accepted since issue 21 (test_fractional_delay);
+        # a symbolic L that is not written (d + lam) T is still refused
+        (dict(G=sp.exp(-sp.Symbol("L", positive=True) * s) / s), ValueError, "delay_fraction"),
         (dict(G=1 / z), ValueError, "must be a function of s"),
         (dict(G="1/s"), TypeError, "string"),
         (dict(G=1 / (s + sp.oo)), ValueError, "non-finite"),
