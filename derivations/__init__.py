@@ -17,7 +17,12 @@ The package has three layers, each a folder:
   with d samples of delay), :mod:`derivations.ideal_loop` (numerics of
   that ideal loop against gT), :mod:`derivations.unified_step` (one step
   formula for that loop in every regime) and :mod:`derivations.pole_behaviour`
-  (poles to settling, damping ratio and natural frequency).  Modules whose names start with ``_`` are
+  (poles to settling, damping ratio and natural frequency);
+  :mod:`derivations.fractional_delay` (the report's loop with a delay of a
+  fraction of a sample, ``zoh_discretize`` with ``exp(-L s)`` for any L),
+  :mod:`derivations.controllers` (PI/PID forms, ``c2d`` maps, deadbeat,
+  pole placement), :mod:`derivations.statespace` (exact Phi, Gamma,
+  Gamma0, Gamma1).  Modules whose names start with ``_`` are
   internals.
 * **the lab** (:mod:`derivations.lab`): the measured runs and their file
   format (:func:`load_run`, :func:`bundled_runs`), the hardware model
@@ -38,6 +43,16 @@ from importlib import import_module as _import_module
 
 from .bilinear import bilinear
 from .closed_loop import characteristic_polynomial, closed_loop, difference_equation
+from .controllers import (
+    DeadbeatDesign,
+    c2d,
+    deadbeat,
+    discrete_pi,
+    discrete_pid,
+    lead_lag,
+    place_gains,
+    poles_from_damping,
+)
 from .errors import (
     DecodeError,
     IdentificationError,
@@ -53,11 +68,25 @@ from .errors import (
     ServoZError,
     UnitCircleRootError,
 )
+from .fractional_delay import (
+    derived_fractional_gain_bound,
+    fractional_gain_bound,
+    fractional_report_plant,
+    fractional_report_polynomial,
+    fractional_stable_gain_interval,
+)
 from .inverse_z import inverse_z
 from .jury import jury_conditions, jury_table
 from .numeric import evaluate_sequence
 from .routh import hurwitz_conditions, hurwitz_matrix, hurwitz_minors, routh_array
 from .stability import is_schur_stable, stable_interval
+from .statespace import (
+    SampledStateSpace,
+    controllable_canonical_form,
+    matrix_exponential,
+    pulse_transfer_from_state_space,
+    zoh_state_space,
+)
 from .step import step_response
 from .zoh import zoh_discretize
 
@@ -113,6 +142,7 @@ def __dir__():
 __all__ = [
     "DID_NOT_RISE",
     "DID_NOT_SETTLE",
+    "DeadbeatDesign",
     "DecodeError",
     "Estimate",
     "Identification",
@@ -127,6 +157,7 @@ __all__ = [
     "QualityWarning",
     "Run",
     "RunFormatError",
+    "SampledStateSpace",
     "ServoModel",
     "ServoZError",
     "SimulatedRun",
@@ -134,10 +165,20 @@ __all__ = [
     "UnitCircleRootError",
     "bilinear",
     "bundled_runs",
+    "c2d",
     "characteristic_polynomial",
     "closed_loop",
+    "controllable_canonical_form",
+    "deadbeat",
+    "derived_fractional_gain_bound",
     "difference_equation",
+    "discrete_pi",
+    "discrete_pid",
     "evaluate_sequence",
+    "fractional_gain_bound",
+    "fractional_report_plant",
+    "fractional_report_polynomial",
+    "fractional_stable_gain_interval",
     "from_control",
     "hurwitz_conditions",
     "hurwitz_matrix",
@@ -147,8 +188,13 @@ __all__ = [
     "is_schur_stable",
     "jury_conditions",
     "jury_table",
+    "lead_lag",
     "load_run",
+    "matrix_exponential",
+    "place_gains",
+    "poles_from_damping",
     "predicted_limit_cycle",
+    "pulse_transfer_from_state_space",
     "recompute_table8",
     "routh_array",
     "simulate",
@@ -158,4 +204,5 @@ __all__ = [
     "step_response",
     "to_control",
     "zoh_discretize",
+    "zoh_state_space",
 ]
