@@ -22,7 +22,8 @@ The package has three layers, each a folder:
   fraction of a sample, ``zoh_discretize`` with ``exp(-L s)`` for any L),
   :mod:`derivations.controllers` (PI/PID forms, ``c2d`` maps, deadbeat,
   pole placement), :mod:`derivations.statespace` (exact Phi, Gamma,
-  Gamma0, Gamma1).  Modules whose names start with ``_`` are
+  Gamma0, Gamma1), :mod:`derivations.regions` (the stable region of two
+  parameters, D-decomposition curves).  Modules whose names start with ``_`` are
   internals.
 * **the lab** (:mod:`derivations.lab`): the measured runs and their file
   format (:func:`load_run`, :func:`bundled_runs`), the hardware model
@@ -78,6 +79,7 @@ from .fractional_delay import (
 from .inverse_z import inverse_z
 from .jury import jury_conditions, jury_table
 from .numeric import evaluate_sequence
+from .regions import StableRegion, report_pi_polynomial, stable_region
 from .routh import hurwitz_conditions, hurwitz_matrix, hurwitz_minors, routh_array
 from .stability import is_schur_stable, stable_interval
 from .statespace import (
@@ -161,6 +163,7 @@ __all__ = [
     "ServoModel",
     "ServoZError",
     "SimulatedRun",
+    "StableRegion",
     "StepMetrics",
     "UnitCircleRootError",
     "bilinear",
@@ -196,10 +199,12 @@ __all__ = [
     "predicted_limit_cycle",
     "pulse_transfer_from_state_space",
     "recompute_table8",
+    "report_pi_polynomial",
     "routh_array",
     "simulate",
     "simulate_run",
     "stable_interval",
+    "stable_region",
     "step_metrics",
     "step_response",
     "to_control",
