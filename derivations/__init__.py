@@ -23,7 +23,8 @@ The package has three layers, each a folder:
   :mod:`derivations.controllers` (PI/PID forms, ``c2d`` maps, deadbeat,
   pole placement), :mod:`derivations.statespace` (exact Phi, Gamma,
   Gamma0, Gamma1), :mod:`derivations.regions` (the stable region of two
-  parameters, D-decomposition curves).  Modules whose names start with ``_`` are
+  parameters, D-decomposition curves), :mod:`derivations.sampling_choice`
+  (rules of thumb for T, alias frequency, quantisation).  Modules whose names start with ``_`` are
   internals.
 * **the lab** (:mod:`derivations.lab`): the measured runs and their file
   format (:func:`load_run`, :func:`bundled_runs`), the hardware model
@@ -81,6 +82,13 @@ from .jury import jury_conditions, jury_table
 from .numeric import evaluate_sequence
 from .regions import StableRegion, report_pi_polynomial, stable_region
 from .routh import hurwitz_conditions, hurwitz_matrix, hurwitz_minors, routh_array
+from .sampling_choice import (
+    QuantisationLimits,
+    alias_frequency,
+    period_from_crossover,
+    period_from_rise_time,
+    quantisation_limits,
+)
 from .stability import is_schur_stable, stable_interval
 from .statespace import (
     SampledStateSpace,
@@ -157,6 +165,7 @@ __all__ = [
     "MissingTranslation",
     "NotExactError",
     "QualityWarning",
+    "QuantisationLimits",
     "Run",
     "RunFormatError",
     "SampledStateSpace",
@@ -166,6 +175,7 @@ __all__ = [
     "StableRegion",
     "StepMetrics",
     "UnitCircleRootError",
+    "alias_frequency",
     "bilinear",
     "bundled_runs",
     "c2d",
@@ -194,10 +204,13 @@ __all__ = [
     "lead_lag",
     "load_run",
     "matrix_exponential",
+    "period_from_crossover",
+    "period_from_rise_time",
     "place_gains",
     "poles_from_damping",
     "predicted_limit_cycle",
     "pulse_transfer_from_state_space",
+    "quantisation_limits",
     "recompute_table8",
     "report_pi_polynomial",
     "routh_array",
