@@ -74,16 +74,33 @@ def fractional_zoh_reference(G, s, Tv, lam, n, whole=0) -> list:
 def series(F, z, n):
     """f(0..n-1) of F(z) = sum f(k) z^-k at DPS digits (long division in mpmath).
 
-    No ``cancel``: with exp/cos atoms it takes minutes; common factors do not
-    change the series.
+    No ``cancel`` or ``Poly`` of the exact expression: with exp/cos/CRootOf
+    atoms they take minutes.  Each ``CRootOf`` is first replaced by its value
+    to DPS + 20 digits, then the numerator and denominator are evaluated to
+    DPS + 20 digits and read off power by power; common factors do not change
+    the series.
     """
-    num, den = sp.fraction(sp.together(F))
+    num, den = sp.fraction(F)
+    extra = DPS + 20
+    roots = {r: r.evalf(extra) for r in F.atoms(sp.CRootOf)}
+
+    def coefficients(expr):
+        expr = sp.expand(sp.N(expr.xreplace(roots), extra))
+        terms = {}
+        for term in sp.Add.make_args(expr):
+            c, power = term.as_independent(z)
+            k = 0 if power == 1 else sp.degree(power, z)
+            terms[k] = terms.get(k, 0) + c
+        top = max(terms)
+        return [mpmath.mpmathify(sp.N(terms.get(k, 0), extra)) for k in range(top, -1, -1)]
+
     with mpmath.workdps(DPS):
-        a = [mpmath.mpmathify(sp.N(c, DPS + 10)) for c in sp.Poly(den, z).all_coeffs()]
+        a = coefficients(den)
+        b_desc = coefficients(num)
         nd = len(a) - 1
         b = [mpmath.mpf(0)] * (nd + 1)
-        for (i,), c in sp.Poly(num, z).terms():
-            b[nd - i] = mpmath.mpmathify(sp.N(c, DPS + 10))
+        for i, c in enumerate(reversed(b_desc)):
+            b[nd - i] = c
         out = []
         for m in range(n):
             acc = b[m] if m <= nd else mpmath.mpf(0)
