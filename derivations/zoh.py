@@ -299,6 +299,26 @@ def _check_size(fraction, consts) -> None:
         )
 
 
+#: a fractional delay doubles the exponential generators: irreducible factors of
+#: degree 5 take about 10 s, degree 6 close to a minute, so they are refused
+MAX_FRACTIONAL_IRREDUCIBLE_DEGREE = 5
+
+
+def _check_fractional_size(fraction, consts) -> None:
+    biggest = max((f.degree() for f, _ in fraction.factors), default=0)
+    if biggest > MAX_FRACTIONAL_IRREDUCIBLE_DEGREE:
+        shown = next(
+            consts.restore(f.as_expr()) for f, _ in fraction.factors if f.degree() == biggest
+        )
+        raise NotExactError(
+            f"a fractional delay with the irreducible factor {shorten(shown)} of degree "
+            f"{biggest} (> {MAX_FRACTIONAL_IRREDUCIBLE_DEGREE}) would take minutes exactly. "
+            "Choose T so that L/T is a whole number (the ordinary ZOH handles degree 6), "
+            "or sample numerically: derivations.statespace.zoh_state_space gives Phi, "
+            "Gamma0, Gamma1 for numbers, scipy.linalg.expm for floats"
+        )
+
+
 def _symbolic_factor_error(fraction, consts) -> NotExactError:
     big = [consts.restore(f.as_expr()) for f, _ in fraction.factors if f.degree() >= 3]
     return NotExactError(
@@ -390,6 +410,9 @@ def zoh_discretize(G, s, z, T, delay=0, *, delay_fraction=None):
         ``delay_fraction=lam``, non-finite numbers.
     TypeError
         A non-integer ``delay`` or arguments that are not SymPy objects.
+    NotExactError
+        A fractional delay with an irreducible factor of degree 6 (exact,
+        it would take minutes; the message names the alternatives).
 
     Notes
     -----
@@ -465,6 +488,8 @@ def _zoh_rational(remainder, den, feedthrough, s, z, T, total_delay, shift=None)
         return (consts.restore(feedthrough) / z**total_delay).xreplace(restore.mapping)
     fraction = split_fraction(remainder, denominator, s)
     _check_size(fraction, consts)
+    if shift is not None:
+        _check_fractional_size(fraction, consts)
 
     def compute(frac, roots):
         n, factors = _zoh_strictly_proper(frac, roots, z, T, consts, shift=shift)

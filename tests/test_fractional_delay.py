@@ -181,3 +181,10 @@ def test_fraction_out_of_range_is_refused():
         fractional_gain_bound(1)
     with pytest.raises(InvalidArgumentError, match="symbolic"):
         fractional_stable_gain_interval(lam, z, g, T)
+
+
+def test_a_sextic_with_a_fractional_delay_is_refused_not_computed_for_minutes():
+    from derivations.errors import NotExactError
+
+    with pytest.raises(NotExactError, match="whole number"):
+        zoh_discretize(sp.exp(-s / 20) / (s**6 + s + 1), s, z, sp.Rational(1, 10))
