@@ -24,7 +24,14 @@ The package has three layers, each a folder:
   with d samples of delay), :mod:`derivations.servo_loop.ideal_loop` (numerics of
   that ideal loop against gT), :mod:`derivations.servo_loop.unified_step` (one step
   formula for that loop in every regime) and :mod:`derivations.servo_loop.pole_behaviour`
-  (poles to settling, damping ratio and natural frequency).  Modules whose names start with ``_`` are
+  (poles to settling, damping ratio and natural frequency);
+  :mod:`derivations.fractional_delay` (the report's loop with a delay of a
+  fraction of a sample, ``zoh_discretize`` with ``exp(-L s)`` for any L),
+  :mod:`derivations.controllers` (PI/PID forms, ``c2d`` maps, deadbeat,
+  pole placement), :mod:`derivations.statespace` (exact Phi, Gamma,
+  Gamma0, Gamma1), :mod:`derivations.regions` (the stable region of two
+  parameters, D-decomposition curves), :mod:`derivations.sampling_choice`
+  (rules of thumb for T, alias frequency, quantisation).  Modules whose names start with ``_`` are
   internals.
 * **the lab** (:mod:`derivations.lab`): the measured runs and their file
   format (:func:`load_run`, :func:`bundled_runs`), the hardware model
@@ -45,6 +52,16 @@ from importlib import import_module as _import_module
 
 from .bilinear import bilinear
 from .closed_loop import characteristic_polynomial, closed_loop, difference_equation
+from .controllers import (
+    DeadbeatDesign,
+    c2d,
+    deadbeat,
+    discrete_pi,
+    discrete_pid,
+    lead_lag,
+    place_gains,
+    poles_from_damping,
+)
 from .errors import (
     DecodeError,
     IdentificationError,
@@ -60,12 +77,34 @@ from .errors import (
     ServoZError,
     UnitCircleRootError,
 )
+from .fractional_delay import (
+    derived_fractional_gain_bound,
+    fractional_gain_bound,
+    fractional_report_plant,
+    fractional_report_polynomial,
+    fractional_stable_gain_interval,
+)
 from .intersample import intersample_response, modified_pulse_transfer
 from .inverse_z import inverse_z
 from .jury import jury_conditions, jury_table
 from .numeric import evaluate_sequence
+from .regions import StableRegion, report_pi_polynomial, stable_region
 from .routh import hurwitz_conditions, hurwitz_matrix, hurwitz_minors, routh_array
+from .sampling_choice import (
+    QuantisationLimits,
+    alias_frequency,
+    period_from_crossover,
+    period_from_rise_time,
+    quantisation_limits,
+)
 from .stability import is_schur_stable, stable_interval
+from .statespace import (
+    SampledStateSpace,
+    controllable_canonical_form,
+    matrix_exponential,
+    pulse_transfer_from_state_space,
+    zoh_state_space,
+)
 from .steady_state import (
     ErrorConstants,
     disturbance_offset,
@@ -130,6 +169,7 @@ def __dir__():
 __all__ = [
     "DID_NOT_RISE",
     "DID_NOT_SETTLE",
+    "DeadbeatDesign",
     "DecodeError",
     "ErrorConstants",
     "Estimate",
@@ -143,22 +183,36 @@ __all__ = [
     "MissingTranslation",
     "NotExactError",
     "QualityWarning",
+    "QuantisationLimits",
     "Run",
     "RunFormatError",
+    "SampledStateSpace",
     "ServoModel",
     "ServoZError",
     "SimulatedRun",
+    "StableRegion",
     "StepMetrics",
     "UnitCircleRootError",
+    "alias_frequency",
     "bilinear",
     "bundled_runs",
+    "c2d",
     "characteristic_polynomial",
     "closed_loop",
+    "controllable_canonical_form",
+    "deadbeat",
+    "derived_fractional_gain_bound",
     "difference_equation",
+    "discrete_pi",
+    "discrete_pid",
     "disturbance_offset",
     "error_constants",
     "evaluate_sequence",
     "final_value",
+    "fractional_gain_bound",
+    "fractional_report_plant",
+    "fractional_report_polynomial",
+    "fractional_stable_gain_interval",
     "from_control",
     "hurwitz_conditions",
     "hurwitz_matrix",
@@ -169,19 +223,30 @@ __all__ = [
     "is_schur_stable",
     "jury_conditions",
     "jury_table",
+    "lead_lag",
     "load_run",
+    "matrix_exponential",
     "modified_pulse_transfer",
+    "period_from_crossover",
+    "period_from_rise_time",
+    "place_gains",
+    "poles_from_damping",
     "predicted_limit_cycle",
+    "pulse_transfer_from_state_space",
+    "quantisation_limits",
     "recompute_table8",
+    "report_pi_polynomial",
     "response",
     "routh_array",
     "simulate",
     "simulate_run",
     "stable_interval",
+    "stable_region",
     "steady_state_error",
     "step_metrics",
     "step_response",
     "system_type",
     "to_control",
     "zoh_discretize",
+    "zoh_state_space",
 ]
