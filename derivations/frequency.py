@@ -283,9 +283,29 @@ def _real_roots(R: sp.Expr) -> list:
     return _certified_roots(poly.all_coeffs())
 
 
+#: below this a quantity computed from rounded coefficients counts as zero
+_ROUNDED_ZERO = sp.Float(10) ** -40
+
+
+def sign_of(expr) -> int | None:
+    """The sign of a real constant: proved for exact ones (:func:`certified_sign`).
+
+    With rounded coefficients (``Float``, see :func:`twice_rounded`) a value
+    below 10^-40 is 0: rounding moves an exact pole at ``z = 1`` off the
+    circle by 10^-70, and the comparison of two roundings checks the rest.
+    """
+    expr = sp.sympify(expr)
+    if expr.has(sp.Float):
+        value = sp.N(expr, 60).as_real_imag()[0]
+        if abs(value) < _ROUNDED_ZERO:
+            return 0
+        return 1 if value > 0 else -1
+    return certified_sign(expr)
+
+
 def _within(x, low_open: bool, high_open: bool) -> bool:
     """Whether the constant ``x`` lies in [-1, 1] (ends open as asked), proved."""
-    lo, hi = certified_sign(x + 1), certified_sign(1 - x)
+    lo, hi = sign_of(x + 1), sign_of(1 - x)
     if lo is None or hi is None:
         raise NotExactError(
             f"cannot decide whether cos(omega T) = {x} lies in [-1, 1]; evaluate with python-control"
@@ -364,10 +384,10 @@ def _phase_crossings(loop: _OnCircle):
             continue
         seen.append(key)
         e = loop.at("E", x)
-        if certified_sign(e) != 1:  # a pole of L on the circle
+        if sign_of(e) != 1:  # a pole of L on the circle
             continue
         a = loop.at("A", x)
-        if certified_sign(a) == -1:
+        if sign_of(a) == -1:
             out.append((x, a, e))
     return out
 
@@ -402,7 +422,9 @@ def _gain_margin(c, loop: _OnCircle, T):
 def _phase_at(x, loop: _OnCircle) -> sp.Expr:
     """``arg(-L)`` [rad] at ``cos(theta) = x`` (theta in [0, pi]): python-control's ``PM``."""
     sin = sp.sqrt(1 - x**2)
-    im, re = sp.factor(-sin * loop.at("B", x)), sp.factor(-loop.at("A", x))
+    im, re = -sin * loop.at("B", x), -loop.at("A", x)
+    if not x.has(sp.Float) and not loop.A.has(sp.Float):
+        im, re = sp.factor(im), sp.factor(re)
     return sp.atan2(im, re)
 
 
@@ -483,9 +505,12 @@ def margins(L, z, T) -> Margins:
     (20, 10*pi/3, 85.7028, 0.500052)
     """
     T = _checks.check_period(_checks.exact(T, "T"))
-    z, L, _, _ = _loop(L, z)
-    c, L0 = _split_gain(L, z)
-    _, _, N0, D0 = _loop(L0, z)
+    c, L0 = _split_gain(_checks.exact(L, "L"), _checks.as_symbol(z, "z"))
+    z, _, N0, D0 = _loop(L0, z)
+    return twice_rounded(lambda N, D: _margins(c, N, D, T), N0, D0, z, _same_margins)
+
+
+def _margins(c, N0, D0, T) -> Margins:
     loop = _cos_polynomials(N0, D0)
     gm, wpc, phase_freqs = _gain_margin(c, loop, T)
     pm, wgc, dm, gain_freqs = _phase_margin(c, loop, T)
@@ -501,13 +526,68 @@ def margins(L, z, T) -> Margins:
     )
 
 
+#: the two precisions [digits] of a loop with transcendental coefficients
+_ROUNDINGS = (70, 100)
+
+
+def twice_rounded(compute, N: sp.Poly, D: sp.Poly, z, same):
+    """``compute(N, D)``: exact for rational coefficients; else run at two roundings, compared.
+
+    Exact algebra on ``exp(-1/2)``-type coefficients runs for seconds to
+    minutes; their values at 70 and at 100 digits give the same answers to
+    well beyond 40 digits unless the problem is ill-conditioned, which the
+    comparison (``same``: agreement to 10^-35) detects -- then
+    :class:`NotExactError`.  The second result is returned.
+    """
+    coefficients = N.all_coeffs() + D.all_coeffs()
+    if all(c.is_Rational for c in coefficients):
+        return compute(N, D)
+    results = []
+    for digits in _ROUNDINGS:
+        def rounded(P, digits=digits):
+            return sp.Poly([sp.Float(sp.N(c, digits + 10), digits) for c in P.all_coeffs()], z)
+
+        results.append(compute(rounded(N), rounded(D)))
+    if not same(*results):
+        raise NotExactError(
+            "the result with coefficients rounded to 70 and to 100 digits differ beyond "
+            "10^-35 (an ill-conditioned loop); give rational coefficients for an exact answer"
+        )
+    return results[-1]
+
+
+def agree(a, b) -> bool:
+    """Whether two results (numbers, oo, nan, tuples of them) agree to 10^-35."""
+    if isinstance(a, tuple) or isinstance(b, tuple):
+        return (
+            isinstance(a, tuple)
+            and isinstance(b, tuple)
+            and len(a) == len(b)
+            and all(agree(x, y) for x, y in zip(a, b))
+        )
+    if a is None or b is None:
+        return a is b
+    a, b = sp.sympify(a), sp.sympify(b)
+    if a.free_symbols or b.free_symbols:
+        probe = {s: sp.Rational(1, 3) for s in a.free_symbols | b.free_symbols}
+        a, b = a.subs(probe), b.subs(probe)
+    if a is sp.nan or b is sp.nan or not a.is_finite or not b.is_finite:
+        return a == b
+    x, y = sp.N(a, 50), sp.N(b, 50)
+    return bool(abs(x - y) <= sp.Float(10) ** -35 * max(1, abs(y)))
+
+
+def _same_margins(a: Margins, b: Margins) -> bool:
+    return all(agree(getattr(a, f), getattr(b, f)) for f in a.__dataclass_fields__)
+
+
 def _phase_margin(c, loop: _OnCircle, T):
     """``(PM [deg], omega_gc, delay margin [s], all gain-crossover frequencies)``."""
     R = sp.expand(c**2 * loop.F - loop.E)
     if c.is_number:
         found = []
         for x in _real_roots(R):
-            if _within(x, False, True) and certified_sign(loop.at("E", x)) == 1:
+            if _within(x, False, True) and sign_of(loop.at("E", x)) == 1:
                 found.append(x)
         if not found:
             return sp.oo, sp.nan, sp.oo, ()

@@ -35,7 +35,7 @@ from dataclasses import dataclass
 import mpmath
 import sympy as sp
 
-from ._constants import certified_sign
+from . import _checks
 from ._root_separation import certified_simple_roots
 from .errors import NotExactError
 from .frequency import (
@@ -49,6 +49,9 @@ from .frequency import (
     _tidy,
     _value,
     _within,
+    agree,
+    sign_of,
+    twice_rounded,
 )
 
 __all__ = ["LocusFeatures", "root_locus_features"]
@@ -212,24 +215,31 @@ def root_locus_features(L, z) -> LocusFeatures:
     >>> f.asymptote_angles, f.centroid
     ((pi/2, 3*pi/2), 1/2)
     """
-    z, L, _, _ = _loop(L, z)
-    c, L0 = _split_gain(L, z)
-    _, _, N, D = _loop(L0, z)
+    c, L0 = _split_gain(_checks.exact(L, "L"), _checks.as_symbol(z, "z"))
+    z, _, N, D = _loop(L0, z)
+    return twice_rounded(lambda N, D: _features(c, N, D, z), N, D, z, _same_features)
+
+
+def _same_features(a: LocusFeatures, b: LocusFeatures) -> bool:
+    return all(agree(getattr(a, f), getattr(b, f)) for f in a.__dataclass_fields__)
+
+
+def _features(c, N: sp.Poly, D: sp.Poly, z) -> LocusFeatures:
     # breakaway / break-in: roots of D'N - DN' with K = -D/N > 0
     W = sp.expand(D.diff(z).as_expr() * N.as_expr() - D.as_expr() * N.diff(z).as_expr())
     K_of = -D.as_expr() / N.as_expr()
     K2 = sp.diff(K_of, z, 2)
     breakaway, break_in = [], []
     for x in _real_roots(W.subs(z, _X)):
-        if certified_sign(N.as_expr().subs(z, x)) in (0, None):
+        if sign_of(N.as_expr().subs(z, x)) in (0, None):
             continue
         if x.has(sp.Float):
-            gain, curvature = _float(K_of, z, x), certified_sign(_float(K2, z, x))
+            gain, curvature = _float(K_of, z, x), sign_of(_float(K2, z, x))
         else:
             gain = K_of.subs(z, x)
             gain = sp.radsimp(sp.expand(gain)) if _algebraic(gain) else _value(gain)
-            curvature = certified_sign(K2.subs(z, x))
-        if certified_sign(gain) != 1:
+            curvature = sign_of(K2.subs(z, x))
+        if sign_of(gain) != 1:
             continue
         (breakaway if curvature == -1 else break_in).append((x, gain / c))
     # unit-circle crossings: Im D conj N = 0 with K = -D/N > 0
@@ -245,7 +255,7 @@ def root_locus_features(L, z) -> LocusFeatures:
                 continue
             seen.append(key)
             e = loop.at("E", x)  # |N|^2
-            if certified_sign(e) != 1:
+            if sign_of(e) != 1:
                 continue
             gain = -loop.at("A", x) / e
             gain = (
@@ -255,7 +265,7 @@ def root_locus_features(L, z) -> LocusFeatures:
                 if _algebraic(gain)
                 else _value(gain)
             )
-            if certified_sign(gain) == 1:
+            if sign_of(gain) == 1:
                 theta = sp.acos(x) if not x.has(sp.Float) else _float_value(sp.acos(x))
                 crossings.append((theta, gain / c))
     crossings.sort(key=lambda item: _numeric(item[1].subs({s: 1 for s in c.free_symbols})))

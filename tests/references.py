@@ -7,6 +7,7 @@ test module, so that any test can reuse a reference.
 from __future__ import annotations
 
 import mpmath
+import numpy as np
 
 # -- margins of a sampled loop: a dense mpmath sweep of the unit circle ------------
 #
@@ -21,14 +22,15 @@ def _loop_value(num, den, theta):
     return mpmath.polyval(num, zz) / mpmath.polyval(den, zz)
 
 
-def _sweep_roots(f, grid):
+def _sweep_roots(f, grid, coarse):
+    """Roots of ``f`` on ``grid``: sign changes of ``coarse`` (numpy) refined in mpmath."""
+    values = coarse(np.array([float(t) for t in grid]))
     roots = []
-    values = [f(t) for t in grid]
-    for a, b, fa, fb in zip(grid[:-1], grid[1:], values[:-1], values[1:]):
-        if fa == 0:
-            roots.append(a)
-        elif fa * fb < 0:
-            roots.append(mpmath.findroot(f, (a, b), solver="anderson"))
+    for i in range(len(grid) - 1):
+        if values[i] == 0:
+            roots.append(grid[i])
+        elif values[i] * values[i + 1] < 0:
+            roots.append(mpmath.findroot(f, (grid[i], grid[i + 1]), solver="anderson"))
     if values[-1] == 0:
         roots.append(grid[-1])
     return roots
@@ -47,15 +49,29 @@ def sweep_margins(num, den, dt, points=4000, dps=40):
         den = [mpmath.mpf(c) for c in den]
         grid = [mpmath.pi * k / points for k in range(points + 1)]
         grid[0] = mpmath.mpf(0)
-        phase = _sweep_roots(lambda t: mpmath.im(_loop_value(num, den, t)), grid[1:-1])
-        phase += [t for t in (grid[0], grid[-1]) if mpmath.polyval(den, mpmath.expj(t)) != 0]
+        n64 = np.array([float(c) for c in num])
+        d64 = np.array([float(c) for c in den])
+
+        def loop64(t):
+            zz = np.exp(1j * t)
+            return np.polyval(n64, zz) / np.polyval(d64, zz)
+
+        phase = _sweep_roots(
+            lambda t: mpmath.im(_loop_value(num, den, t)),
+            grid[1:-1],
+            lambda t: loop64(t).imag,
+        )
+        tiny = mpmath.mpf(10) ** (-dps // 2)  # a pole on the circle (rounded coefficients)
+        phase += [t for t in (grid[0], grid[-1]) if abs(mpmath.polyval(den, mpmath.expj(t))) > tiny]
         pc = []
         for t in phase:
             value = _loop_value(num, den, t)
             if mpmath.re(value) < 0:
                 pc.append((t / dt, 1 / abs(value)))
         gc = []
-        for t in _sweep_roots(lambda t: abs(_loop_value(num, den, t)) - 1, grid[1:]):
+        for t in _sweep_roots(
+            lambda t: abs(_loop_value(num, den, t)) - 1, grid[1:], lambda t: np.abs(loop64(t)) - 1
+        ):
             value = _loop_value(num, den, t)
             pm = mpmath.degrees(mpmath.arg(-value))
             gc.append((t / dt, pm))

@@ -202,10 +202,11 @@ def test_random_loops_against_sweep_and_python_control(case):
         assert m.phase_margin == sp.oo and m.delay_margin == sp.oo
     else:
         assert mp_close(m.phase_margin, pm) and mp_close(m.gain_crossover, wgc)
-    # python-control (which leaves out the Nyquist frequency) on every crossing below it
+    # python-control (which leaves out the Nyquist frequency) on every crossing below it;
+    # a pole on the circle (at z = 1) it sees as a crossing with a huge |L|: left out
     GM, PM, _, W180, WC, _ = control_margins(L, Ts)
     nyquist = float(sp.pi / Ts)
-    pc = [(w, v) for w, v in zip(W180, GM) if abs(w - nyquist) > 1e-6]
+    pc = [(w, v) for w, v in zip(W180, GM) if abs(w - nyquist) > 1e-6 and v > 1e-6]
     mine_pc = [w for w in m.phase_crossovers if abs(float(w) - nyquist) > 1e-6]
     assert len(pc) == len(mine_pc)
     for mine, (w, _) in zip(mine_pc, sorted(pc)):
