@@ -50,7 +50,7 @@ def timed(fn, repeats=3):
 
 
 def coefficients(L, digits=60):
-    num, den = sp.fraction(sp.cancel(sp.together(L)))
+    num, den = sp.fraction(sp.together(L))  # no cancel: slow on exp(-1/10) (none to cancel)
     N, D = sp.Poly(num, z), sp.Poly(den, z)
     lead = D.LC()
     return (
@@ -106,7 +106,11 @@ def main():
         L = g * T / (z**d * (z - 1))
         tm, m = timed(lambda L=L: margins(L, z, T))
         tl, f = timed(lambda d=d: root_locus_features(T / (z**d * (z - 1)), z))
-        gm = m.gain_margin if not isinstance(m.gain_margin, sp.Piecewise) else m.gain_margin.args[0][0]
+        gm = (
+            m.gain_margin
+            if not isinstance(m.gain_margin, sp.Piecewise)
+            else m.gain_margin.args[0][0]
+        )
         theta, gain = f.unit_circle[0]
         lines.append(
             f"| {d} | {tm:.3f} s | `{gm}` | {tl:.3f} s | theta = `{theta}`, g = `{gain}` |"

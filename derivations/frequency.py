@@ -33,8 +33,8 @@ import mpmath
 import sympy as sp
 
 from . import _checks
-from ._constants import certified_polynomial_signs, certified_sign
-from .errors import InvalidArgumentError, NotExactError
+from ._constants import abstract_constants, certified_polynomial_signs, certified_sign
+from .errors import InvalidArgumentError, InvalidTypeError, NotExactError
 
 __all__ = ["Margins", "frequency_response", "margins"]
 
@@ -95,7 +95,14 @@ def _loop(L, z):
     """``(N, D)`` as Polys in ``z`` with exact coefficients; L proper and nonzero."""
     z = _checks.as_symbol(z, "z")
     L = _checks.exact(L, "L")
-    N, D = _checks.as_rational_function(L, z, "L")
+    # cancel with exp(-1/10) and the like as generators (sp.cancel on them runs for minutes)
+    try:
+        (abstract,), consts = abstract_constants([L], variables={z})
+    except (InvalidArgumentError, InvalidTypeError):
+        raise InvalidArgumentError(f"L = {L} is not a rational function of {z}") from None
+    N, D = _checks.as_rational_function(abstract, z, "L")
+    if consts.values:
+        N, D = (sp.Poly([consts.restore(c) for c in P.all_coeffs()], z) for P in (N, D))
     if N.is_zero:
         raise InvalidArgumentError("L is zero: there is no loop")
     if N.degree() > D.degree():
@@ -544,6 +551,7 @@ def twice_rounded(compute, N: sp.Poly, D: sp.Poly, z, same):
         return compute(N, D)
     results = []
     for digits in _ROUNDINGS:
+
         def rounded(P, digits=digits):
             return sp.Poly([sp.Float(sp.N(c, digits + 10), digits) for c in P.all_coeffs()], z)
 

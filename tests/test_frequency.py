@@ -36,7 +36,7 @@ omega = sp.Symbol("omega", positive=True)
 
 def coefficients(L, digits=60):
     """Numerator and denominator coefficients of L(z) as decimal strings (highest first)."""
-    num, den = sp.fraction(sp.cancel(sp.together(L)))
+    num, den = sp.fraction(sp.together(L))  # no cancel: slow on exp(-1/10) (none to cancel)
     N, D = sp.Poly(num, z), sp.Poly(den, z)
     lead = D.LC()
     return (
@@ -205,17 +205,26 @@ def test_random_loops_against_sweep_and_python_control(case):
     # python-control (which leaves out the Nyquist frequency) on every crossing below it;
     # a pole on the circle (at z = 1) it sees as a crossing with a huge |L|: left out
     GM, PM, _, W180, WC, _ = control_margins(L, Ts)
+    # python-control works in double precision on polynomial roots: clustered poles near
+    # z = 1 (a fast sampling of slow poles) cost it digits; the sweep above is the 1e-25 check
+    poles = np.roots([float(c) for c in den])
+    spread = (
+        min(abs(a - b) for i, a in enumerate(poles) for b in poles[i + 1 :])
+        if len(poles) > 1
+        else 1
+    )
+    tol = 1e-9 if spread > 0.05 else 1e-6
     nyquist = float(sp.pi / Ts)
     pc = [(w, v) for w, v in zip(W180, GM) if abs(w - nyquist) > 1e-6 and v > 1e-6]
     mine_pc = [w for w in m.phase_crossovers if abs(float(w) - nyquist) > 1e-6]
     assert len(pc) == len(mine_pc)
     for mine, (w, _) in zip(mine_pc, sorted(pc)):
-        assert close(mine, w, 1e-9)
+        assert close(mine, w, tol)
     assert len(WC) == len(m.gain_crossovers)
     for mine, w in zip(m.gain_crossovers, sorted(WC)):
-        assert close(mine, w, 1e-9)
+        assert close(mine, w, tol)
     if len(PM):
-        assert close(m.phase_margin, PM[np.argmin(np.abs(PM))], 1e-9)
+        assert close(m.phase_margin, PM[np.argmin(np.abs(PM))], tol)
 
 
 def test_transcendental_coefficients_give_certified_numbers():

@@ -24,7 +24,7 @@ from derivations.presentation.locus_figure import BRANCH_GID, locus_figure, locu
 
 
 def polys(L):
-    num, den = sp.fraction(sp.cancel(sp.together(L)))
+    num, den = sp.fraction(sp.together(L))  # no cancel: slow on exp(-1/10) (none to cancel)
     N, D = sp.Poly(num, z), sp.Poly(den, z)
     lead = D.LC()
     n = np.array([complex(sp.N(c / lead, 30)).real for c in N.all_coeffs()])
