@@ -141,8 +141,8 @@ def frequency_response(L, z, T, omega=None) -> sp.Expr:
     >>> H = frequency_response(g*T/(z*(z - 1)), z, T, w)
     >>> H
     T*g*exp(-I*T*omega)/(exp(I*T*omega) - 1)
-    >>> sp.simplify(sp.Abs(H.subs(w, sp.pi/(3*T))))   # |L| at the phase crossover
-    T*g
+    >>> sp.simplify(sp.expand_complex(H.subs(w, sp.pi/(3*T))))   # at the phase crossover
+    -T*g
 
     Notes
     -----
@@ -509,7 +509,7 @@ def margins(L, z, T) -> Margins:
     (1/(T*g), pi/(3*T))
     >>> m = margins(sp.Rational(1, 20)/(z**2 - z), z, sp.Rational(1, 10))
     >>> m.gain_margin, m.phase_crossover, sp.N(m.phase_margin, 6), sp.N(m.gain_crossover, 6)
-    (20, 10*pi/3, 85.7028, 0.500052)
+    (20, 10*pi/3, 85.7024, 0.500052)
     """
     T = _checks.check_period(_checks.exact(T, "T"))
     c, L0 = _split_gain(_checks.exact(L, "L"), _checks.as_symbol(z, "z"))
