@@ -14,8 +14,11 @@ in ``x`` -- the same polynomials python-control's ``margin`` solves in
 ``z`` -- and each margin follows in closed form from its crossover.  Roots
 are exact (rational, radicals, ``cos(k pi/n)`` when a factor is the minimal
 polynomial of one, else ``CRootOf``) when the coefficients are rational;
-with transcendental coefficients (``exp(-T/tau)`` with numbers) a factor of
-degree above 2 gets certified 40-digit roots.  A symbolic positive gain
+with transcendental coefficients (``exp(-T/tau)`` with numbers) every result
+is a 40-digit ``Float``: the loop is solved with its coefficients rounded to
+70 and to 100 digits (each real root proved by a sign change in interval
+arithmetic) and the two answers must agree to 10^-35, else
+:class:`NotExactError` (:func:`twice_rounded`).  A symbolic positive gain
 ``c`` (``g T`` in the report) is put through when ``L = c L0(z)`` with
 ``L0`` free of symbols.
 
@@ -459,9 +462,9 @@ def margins(L, z, T) -> Margins:
     -------
     Margins
         Exact expressions (``sqrt``, ``acos``, ``atan2``, ``cos(pi/7)``,
-        ``CRootOf``), 40-digit certified ``Float``s where a crossover is a
-        root of a polynomial of degree > 2 with transcendental coefficients,
-        or ``Piecewise`` in ``c`` when ``c`` is symbolic.
+        ``CRootOf``) for rational coefficients; 40-digit ``Float``s, checked
+        by two roundings of the coefficients (module docstring), for
+        transcendental ones; ``Piecewise`` in ``c`` when ``c`` is symbolic.
 
     Raises
     ------

@@ -20,8 +20,9 @@ gain ``K`` runs over ``(0, oo)``.  On the locus ``K = -D(z)/N(z)``, so
   ``180 deg + sum arg(p - q_i) - sum_{k != j} arg(p - p_k)``).
 
 Every number is exact (rational, radicals, ``cos(k pi/n)``, ``CRootOf``) when
-the coefficients are rational; with transcendental coefficients a
-polynomial of degree above 2 gets certified 40-digit roots.
+the coefficients are rational; with transcendental coefficients every
+number is a 40-digit ``Float`` checked by two roundings of the coefficients
+(:func:`derivations.frequency.twice_rounded`).
 
 References: Ogata, *Discrete-Time Control Systems*, 2nd ed., ch. 4 (root
 locus in the z-plane); Franklin, Powell & Workman, *Digital Control of
