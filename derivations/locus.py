@@ -227,19 +227,17 @@ def _same_features(a: LocusFeatures, b: LocusFeatures) -> bool:
 
 def _features(c, N: sp.Poly, D: sp.Poly, z) -> LocusFeatures:
     # breakaway / break-in: roots of D'N - DN' with K = -D/N > 0
-    W = sp.expand(D.diff(z).as_expr() * N.as_expr() - D.as_expr() * N.diff(z).as_expr())
-    K_of = -D.as_expr() / N.as_expr()
-    K2 = sp.diff(K_of, z, 2)
+    W = D.diff(z) * N - D * N.diff(z)
+    # at a root of W, K'' = -W'/N^2 (K = -D/N, K' = -W/N^2): its sign is that of -W'
+    W1 = W.diff(z)
     breakaway, break_in = [], []
-    for x in _real_roots(W.subs(z, _X)):
-        if sign_of(N.as_expr().subs(z, x)) in (0, None):
+    for x in _real_roots(W.as_expr().subs(z, _X)):
+        n_at = N.eval(x)
+        if sign_of(n_at) in (0, None):
             continue
-        if x.has(sp.Float):
-            gain, curvature = _float(K_of, z, x), sign_of(_float(K2, z, x))
-        else:
-            gain = K_of.subs(z, x)
-            gain = sp.radsimp(sp.expand(gain)) if _algebraic(gain) else _value(gain)
-            curvature = sign_of(K2.subs(z, x))
+        gain = -D.eval(x) / n_at
+        gain = sp.radsimp(sp.expand(gain)) if _algebraic(gain) else _value(gain)
+        curvature = sign_of(-W1.eval(x))
         if sign_of(gain) != 1:
             continue
         (breakaway if curvature == -1 else break_in).append((x, gain / c))
