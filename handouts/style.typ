@@ -39,11 +39,17 @@
   }
 }
 
-#let handout(title: none, version: "", date: "", combined: false, language: "en", name: "servo-z handouts", body) = {
+// `header`: a running header on every page, e.g. "Solutions — for instructors"
+// on the solutions, so that no page of them passes for the exercises.
+#let handout(title: none, version: "", date: "", combined: false, language: "en", name: "servo-z handouts", header: none, body) = {
   set document(title: if title == none { name } else { title }, author: "servo-z")
   set page(
     paper: "a4",
     margin: (x: 20mm, top: 20mm, bottom: 22mm),
+    header: if header != none {
+      set text(9pt, weight: "bold", fill: rgb("#a00000"), font: ("Libertinus Serif", "IPAexGothic"))
+      align(right, header)
+    },
     footer: context {
       set text(8pt, fill: luma(100))
       grid(columns: (1fr, auto), [servo-z #version — #course],
@@ -55,12 +61,11 @@
   // headings in Gothic.
   let body-font = if language == "ja" { ("Libertinus Serif", "IPAexMincho") } else { ("Libertinus Serif", "IPAexGothic") }
   set text(font: body-font, size: 10.5pt, lang: "ja")
-  // Japanese edition: emphasis in Gothic (Mincho has no bold), and inline
-  // math gets the small space Japanese typesetting puts beside kana
+  // Japanese edition: emphasis in Gothic (Mincho has no bold).  The small
+  // space between kana and inline math is in the text (U+2006, put there by
+  // tools/handouts/translate.py only where a letter meets the math, none
+  // beside 、。（）「」)
   show strong: it => if language == "ja" { set text(font: ("Libertinus Serif", "IPAexGothic")); it } else { it }
-  show math.equation.where(block: false): it => if language == "ja" {
-    h(0.18em, weak: true) + it + h(0.18em, weak: true)
-  } else { it }
   set par(justify: true, leading: 0.62em)
   show raw: set text(font: ("DejaVu Sans Mono", "IPAexGothic"), size: 8pt)
   // a source line too long for the page wraps with a hanging indent, so the

@@ -10,8 +10,8 @@ Examples
 --------
 >>> [e.english for e in GLOSSARY[:3]]
 ['proportional (constant) gain', 'sampling period', 'zero-order hold (ZOH)']
->>> print(glossary_markdown(GLOSSARY[:1]).splitlines()[2])
-| 定数ゲイン | ていすうゲイン | proportional (constant) gain | $g$ | 1 |
+>>> print(glossary_markdown(GLOSSARY[1:2]).splitlines()[2])
+| サンプリング周期 | サンプリングしゅうき | sampling period | $T$ | 1 |
 """
 
 from __future__ import annotations
@@ -192,9 +192,9 @@ GLOSSARY = (
 
 
 def glossary_markdown(terms=GLOSSARY) -> str:
-    """The glossary as a Markdown table: term, reading, English, symbol, notebook."""
+    """The glossary as a Markdown table: term, reading, English, symbol, defining chapter."""
     rows = [
-        "| 用語 | 読み | English | symbol | notebook |",
+        "| 用語 | 読み | English | symbol | chapter |",
         "|---|---|---|---|---|",
     ]
     for t in terms:

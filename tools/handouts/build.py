@@ -363,8 +363,10 @@ def _typeset(plan: _Plan, path: Path, printable, edition: Edition, lang: str):
     run_notebooks.write_atomically(edition_copy(printable, edition), source)
     body = to_typst(source, folder, folder=path.parent)
     single = folder / f"{path.stem}.main.typ"
+    words = plan.words[lang]
+    header = words["solutions"] if edition is WITH_SOLUTIONS else None
     single.write_text(
-        wrapper([body], plan.version, plan.date, False, lang, plan.words[lang]), encoding="utf-8"
+        wrapper([body], plan.version, plan.date, False, lang, words, header), encoding="utf-8"
     )
     pdf, pages = compile_pdf(single, plan.stamp)
     return body, pdf, pages

@@ -26,6 +26,7 @@ WORDS = {
     "licence": "Text and figures: CC BY 4.0 · code: BSD-3-Clause · report data anonymised",
     "title": "servo-z handouts",
     "contents": "Contents (目次)",
+    "solutions": "Solutions — for instructors",  # the running header of the solutions PDF
 }
 NOTES = (
     "… {1} more line (cut for the handout)",
@@ -48,7 +49,8 @@ class Edition:
     is hidden unless the cell is tagged ``show-code`` (the one line that
     matters), a code cell without outputs disappears, and cells tagged
     ``solution`` are left out.  ``code``: today's view with all code and
-    the solutions, for self-study.  ``solutions``: the student view with the
+    the solutions, for self-study; cells tagged ``code-edition-only`` (the
+    evidence of a check, in detail) are printed only there.  ``solutions``: the student view with the
     solutions (only for the exercise notebook).
     """
 
@@ -89,6 +91,8 @@ def edition_copy(nb, edition: Edition):
         tags = list(cell.get("metadata", {}).get("tags", []))
         if "solution" in tags and not edition.solutions:
             continue
+        if "code-edition-only" in tags and edition.hide_code:
+            continue  # verification evidence: the code edition's, not the student's
         if cell.cell_type == "code" and edition.hide_code and "show-code" not in tags:
             if not cell.get("outputs"):
                 continue  # set-up and assertion cells: nothing to show

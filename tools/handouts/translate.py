@@ -20,12 +20,38 @@ and the text.
 from __future__ import annotations
 
 import copy
+import re
 
 from derivations.i18n.catalog import Catalog, MissingTranslation
 
 from ..errors import TranslationError
 
 __all__ = ["TranslationError", "translate_cell", "translate_notebook", "strip_translation_metadata"]
+
+
+# Japanese typesetting puts a small space between kana/kanji and inline math,
+# none next to punctuation (、。（）「」 carry their own blank): a six-per-em
+# space (U+2006) where a letter meets the math, so that 「（$x$）」 stays tight.
+_INLINE_MATH = re.compile(r"(?<!\$)\$(?!\$)[^$\n]+?(?<!\$)\$(?!\$)")
+_CJK_LETTER = re.compile(r"[\u3041-\u3096\u30a1-\u30fa\u30fc\u3005\u4e00-\u9fff]")
+MATH_SPACE = "\u2006"
+
+
+def space_inline_math(text: str) -> str:
+    """``text`` with a six-per-em space between inline math and an adjacent kana or kanji.
+
+    >>> space_inline_math("制御偏差$e(k)$と（$x$）、$$y$$")
+    '制御偏差\u2006$e(k)$\u2006と（$x$）、$$y$$'
+    """
+
+    def one(m: re.Match) -> str:
+        before = text[m.start() - 1 : m.start()]
+        after = text[m.end() : m.end() + 1]
+        lead = MATH_SPACE if before and _CJK_LETTER.match(before) else ""
+        trail = MATH_SPACE if after and _CJK_LETTER.match(after) else ""
+        return lead + m.group(0) + trail
+
+    return _INLINE_MATH.sub(one, text)
 
 
 def _text(value) -> str:
@@ -41,7 +67,9 @@ def _output(out, catalog: Catalog, drawings: bool) -> None:
         return
     data = out.get("data", {})
     if "text/markdown" in data:
-        data["text/markdown"] = catalog.generated_markdown(_text(data["text/markdown"]))
+        data["text/markdown"] = space_inline_math(
+            catalog.generated_markdown(_text(data["text/markdown"]))
+        )
     elif "text/latex" in data:
         data["text/latex"] = catalog.latex(_text(data["text/latex"]))
     elif list(data) == ["text/plain"]:
@@ -73,7 +101,7 @@ def translate_cell(cell, catalog: Catalog, drawings: bool = True) -> None:
     entries a notebook needs -- so extraction and translation cannot disagree.
     """
     if cell.cell_type == "markdown":
-        cell.source = catalog.markdown(cell.source)
+        cell.source = space_inline_math(catalog.markdown(cell.source))
     elif cell.cell_type == "code":
         for out in cell.get("outputs", []):
             _output(out, catalog, drawings)

@@ -123,9 +123,18 @@ def _typst_string(text: str) -> str:
 
 
 def wrapper(
-    bodies: list[Path], version: str, date: str, combined: bool, language: str = "en", words=None
+    bodies: list[Path],
+    version: str,
+    date: str,
+    combined: bool,
+    language: str = "en",
+    words=None,
+    header: str | None = None,
 ) -> str:
-    """The Typst main file of one PDF; ``words`` (default :data:`WORDS`) in the edition's language."""
+    """The Typst main file of one PDF; ``words`` (default :data:`WORDS`) in the edition's language.
+
+    ``header``: a running header on every page (the solutions: "Solutions — for instructors").
+    """
     words = words or WORDS
     tb = ", ".join(f"{k}: {_typst_string(words[k])}" for k in ("experiment", "handout", "licence"))
     common = f"version: {_typst_string(version)}, date: {_typst_string(date)}, words: ({tb})"
@@ -133,7 +142,9 @@ def wrapper(
         f'#import "style.typ": *\n'
         f"#show: handout.with(version: {_typst_string(version)}, date: {_typst_string(date)}, "
         f"combined: {'true' if combined else 'false'}, language: {_typst_string(language)}, "
-        f"name: {_typst_string(words['title'])})\n"
+        f"name: {_typst_string(words['title'])}"
+        + (f", header: {_typst_string(header)}" if header else "")
+        + ")\n"
     )
     if combined:
         head += (
