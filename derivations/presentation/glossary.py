@@ -84,6 +84,7 @@ GLOSSARY = (
     ),
     Term("制御偏差", "せいぎょへんさ", "control error", "e(k)", 1, variants=("誤差信号",)),
     Term("制御入力", "せいぎょにゅうりょく", "control input", "u(k)", 1),
+    Term("制御器", "せいぎょき", "controller", "", 1, variants=("コントローラ",)),
     Term(
         "閉ループ",
         "へいループ",
@@ -93,6 +94,7 @@ GLOSSARY = (
         variants=("閉じたループ", "クローズドループ"),
     ),
     Term("差分方程式", "さぶんほうていしき", "difference equation", "", 1),
+    Term("特性多項式", "とくせいたこうしき", "characteristic polynomial", "P(z)", 1),
     Term(
         "特性方程式",
         "とくせいほうていしき",
@@ -102,6 +104,7 @@ GLOSSARY = (
         variants=("特性多項式方程式",),
     ),
     Term("極", "きょく", "pole", "p", 2),
+    Term("単位円", "たんいえん", "unit circle", "|z| = 1", 2),
     Term(
         "ジュリーの安定判別",
         "ジュリーのあんていはんべつ",
@@ -130,6 +133,18 @@ GLOSSARY = (
     Term("フルビッツ行列式", "フルビッツぎょうれつしき", "Hurwitz determinant", "\\Delta_i", 2),
     Term("根軌跡", "こんきせき", "root locus", "", 2),
     Term("安定領域", "あんていりょういき", "stability region (g, T)", "", 2),
+    Term(
+        "部分分数展開",
+        "ぶぶんぶんすうてんかい",
+        "partial-fraction expansion",
+        "",
+        3,
+        variants=("部分分数分解",),
+    ),
+    Term("閉形式", "へいけいしき", "closed form", "", 3, variants=("閉じた形の式", "閉じた式")),
+    Term("実数の極", "じっすうのきょく", "real pole", "", 3, variants=("実極",)),
+    Term("インパルス応答", "インパルスおうとう", "impulse response", "h(k)", 3),
+    Term("安定限界", "あんていげんかい", "stability limit", "gT = 1", 3),
     Term(
         "逆z変換",
         "ぎゃくゼットへんかん",
@@ -169,6 +184,14 @@ GLOSSARY = (
         variants=("静定時間", "セトリング時間"),
     ),
     Term(
+        "許容帯",
+        "きょようたい",
+        "settling band",
+        "",
+        3,
+        variants=("許容範囲", "許容誤差"),
+    ),
+    Term(
         "行き過ぎ量",
         "いきすぎりょう",
         "overshoot",
@@ -185,6 +208,10 @@ GLOSSARY = (
         variants=("定常誤差", "残留偏差"),
     ),
     Term("飽和", "ほうわ", "saturation", "", 4, variants=("サチュレーション",)),
+    Term("同定", "どうてい", "identification", "", 4),
+    Term("最小二乗法", "さいしょうにじょうほう", "least squares", "", 4),
+    Term("量子化", "りょうしか", "quantisation", "", 4),
+    Term("記述関数", "きじゅつかんすう", "describing function", "", 4),
     Term("リミットサイクル", "", "limit cycle", "", 4, variants=("リミット・サイクル",)),
     Term("実効ループゲイン", "じっこうループゲイン", "effective loop gain", "g K_c K_m", 4),
     Term("時定数", "じていすう", "time constant", "\\tau", 7, variants=("時間定数",)),

@@ -110,7 +110,7 @@ def test_the_report_in_japanese(capsys, strict):
     for text in (
         "同定したパラメータ（± は標準誤差）:",
         "計算時間遅れ d [サンプル]",
-        "コントローラの換算係数 K_c [V/deg]",
+        "制御器の換算係数 K_c [V/deg]",
         "モータ定数 K_m [deg/(s V)]",
         "飽和の下限 u_min [V]",
         "実効ループゲイン g·K_c·K_m = 1.663·g [1/s]。g < 0.6015/T で安定",

@@ -63,7 +63,7 @@ FORBIDDEN = {
         r"\bnumpy\b",
         r"\bsympy\.\w+",
         r"\bsp\.\w+",
-        r"\bFraction\b",
+        r"(?-i:\bFraction\b)",
         r"\bcontrol\.\w+",
         r"\bnbval\b",
         r"\bmpmath\b",
@@ -186,34 +186,7 @@ def _faults(path: Path, lang: str, kinds=("code pointer", "identifier", "repr"))
     return sorted(set(faults))
 
 
-# Notebooks whose student edition still shows residue (issue #22): strict, so a
-# notebook made clean must leave this set.
-RESIDUE_LEFT = {
-    ("01_pulse_transfer_function", "en"),
-    ("01_pulse_transfer_function", "ja"),
-    ("02_stability", "en"),
-    ("02_stability", "ja"),
-    ("03_step_response", "en"),
-    ("03_step_response", "ja"),
-    ("04_experiment", "en"),
-    ("05_errata", "en"),
-    ("05_errata", "ja"),
-    ("06_explorer", "en"),
-    ("07_other_plants", "en"),
-    ("07_other_plants", "ja"),
-    ("08_exercises", "en"),
-    ("08_exercises", "ja"),
-}
-
-
-def _residue_case(path, lang):
-    marks = ()
-    if (path.stem, lang) in RESIDUE_LEFT:
-        marks = pytest.mark.xfail(strict=True, reason="residue left (issue #22)")
-    return pytest.param(path, lang, marks=marks, id=f"{path.stem}-{lang}")
-
-
-@pytest.mark.parametrize("path, lang", [_residue_case(p, lang) for p, lang in CASES])
+@pytest.mark.parametrize("path, lang", CASES, ids=[f"{p.stem}-{lang}" for p, lang in CASES])
 def test_no_notebook_residue(path, lang):
     assert _faults(path, lang) == []
 
