@@ -67,6 +67,7 @@ FORBIDDEN = {
         r"\bcontrol\.\w+",
         r"\bnbval\b",
         r"\bmpmath\b",
+        r"\bsympy\b",
         r"\bwidgets?\b",
         r"\bPython\b",
         r"\bimport\b",
@@ -85,6 +86,8 @@ FORBIDDEN = {
         r"(?-i:\bTrue\b|\bFalse\b|\bNone\b)",
         r"\bfor T = 1/\(4",
         r"casus irreducibilis",
+        r"\\text\{(?:for|otherwise)\}",  # a Piecewise printed as it is
+        r"\d\d-digit|\d\d digits|\d\d\s?桁|\bcertified\b|精度保証",  # verification detail
         r"\b1e-\d\d\b|\d[eE]-[23]\d\b",
     ],
 }
