@@ -68,6 +68,7 @@ FORBIDDEN = {
         r"\bnbval\b",
         r"\bmpmath\b",
         r"\bsympy\b",
+        r"python-control|\bnumpy\b|`c2d`",
         r"\bwidgets?\b",
         r"\bPython\b",
         r"\bimport\b",
