@@ -7,6 +7,7 @@ test runs in seconds.
 
 import re
 import shutil
+import unicodedata
 from pathlib import Path
 
 import pypdf
@@ -113,7 +114,8 @@ def test_the_student_edition_has_no_code(handouts):
         assert "```python" not in body.read_text(encoding="utf-8"), body.name
     text = text_of(handouts / "01_pulse_transfer_function.pdf")
     assert "zoh_discretize(1 / s, s, z, T)" not in text and "import " not in text
-    assert "Pulse transfer function" in text and "T/(z" in "".join(text.split())
+    flat = unicodedata.normalize("NFKC", "".join(text.split()))  # math italic 𝑇 -> T
+    assert "Pulse transfer function" in text and "T/(z" in flat
     student = len(pypdf.PdfReader(handouts / "servo-z_handouts.pdf").pages)
     code = len(pypdf.PdfReader(handouts / "code" / "servo-z_handouts.pdf").pages)
     assert student < 0.75 * code
@@ -131,7 +133,12 @@ def test_exercises_without_and_solutions_with_answers(handouts):
         re.findall(r"Exercise 8\.\d+", exercises)
     )
     assert "identify(" not in solutions  # the answers' code is hidden, their results shown
-    assert "limit cycle" in solutions and "0.618" in solutions
+    words = " ".join(solutions.split())  # a phrase may be broken across lines
+    assert "limit cycle" in words and "0.618" in words
+    assert all(  # the solutions say on every page that they are for instructors
+        page.extract_text().lstrip().startswith("Solutions — for instructors")
+        for page in pypdf.PdfReader(handouts / "servo-z_solutions.pdf").pages
+    )
 
 
 def test_hidden_code_is_hidden_and_other_code_shown(handouts):
@@ -146,8 +153,9 @@ def test_hidden_code_is_hidden_and_other_code_shown(handouts):
 
 
 def test_inline_code_stays_inline(handouts):
-    text = " ".join(text_of(handouts / "02_stability.pdf").split())
-    assert "eigenvalue-based np.roots as gT sweeps" in text
+    # the student edition keeps inline code only where the reader types it
+    text = " ".join(text_of(handouts / "08_exercises.pdf").split())
+    assert "and run servo-z-analyse mine.csv. Explain" in text
 
 
 def test_equation_numbers_and_math(handouts):
