@@ -183,7 +183,7 @@ def _faults(path: Path, lang: str, kinds=("code pointer", "identifier", "repr"))
                 continue
             nxt = nb.cells[i + 1] if i + 1 < len(nb.cells) else None
             if re.search(r"[:：]\s*$", cell.source.strip() + "\n") and (
-                nxt is None or (nxt.cell_type == "markdown" and nxt.source.lstrip().startswith("#"))
+                nxt is None or nxt.cell_type == "markdown"
             ):
                 last = cell.source.strip().splitlines()[-1]
                 faults.append(f"{path.stem} [{lang}] cell {i} dangling colon: {last[:160]}")
