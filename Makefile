@@ -64,6 +64,10 @@ bench: $(STAMP)
 	$(PY) -m pip install --quiet --disable-pip-version-check -r bench/requirements.txt
 	$(PY) -m bench.bench_core
 	$(PY) -m bench.bench_plants
+	$(PY) -m bench.bench_stability_order
+	$(PY) -m bench.bench_frequency
+	$(PY) -m bench.bench_steady_state
+	$(PY) -m bench.bench_controllers
 	$(PY) -m bench.bench_compare
 	$(PY) -m bench.bench_lab
 	$(PY) -m bench.bench_builder
