@@ -32,13 +32,7 @@ import numpy as np
 import sympy as sp
 from sympy.core.cache import clear_cache
 
-ROOT = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(ROOT))
-sys.path.insert(0, str(ROOT / "tests"))
-
-from references import fractional_zoh_reference, series  # noqa: E402
-
-from derivations import (  # noqa: E402
+from derivations import (
     NotExactError,
     c2d,
     deadbeat,
@@ -48,6 +42,9 @@ from derivations import (  # noqa: E402
     stable_region,
     zoh_discretize,
 )
+from tests.references import fractional_zoh_reference, series
+
+ROOT = Path(__file__).resolve().parents[1]
 
 s, z = sp.symbols("s z")
 T = sp.Symbol("T", positive=True)

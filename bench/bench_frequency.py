@@ -16,7 +16,6 @@ from __future__ import annotations
 
 import platform
 import statistics
-import sys
 import time
 import warnings
 from pathlib import Path
@@ -27,13 +26,10 @@ import numpy as np
 import sympy as sp
 from sympy.core.cache import clear_cache
 
+from derivations import margins, root_locus_features, zoh_discretize
+from tests.references import sweep_margins
+
 ROOT = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(ROOT))
-sys.path.insert(0, str(ROOT / "tests"))
-
-from references import sweep_margins  # noqa: E402
-
-from derivations import margins, root_locus_features, zoh_discretize  # noqa: E402
 
 s, z = sp.symbols("s z")
 g, T = sp.symbols("g T", positive=True)

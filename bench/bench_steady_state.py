@@ -13,7 +13,6 @@ from __future__ import annotations
 import os
 import platform
 import statistics
-import sys
 import time
 import warnings
 from pathlib import Path
@@ -22,13 +21,7 @@ import mpmath
 import sympy as sp
 from sympy.core.cache import clear_cache
 
-ROOT = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(ROOT))
-sys.path.insert(0, str(ROOT / "tests"))
-
-from references import sampled_loop_output, sequence  # noqa: E402
-
-from derivations import (  # noqa: E402
+from derivations import (
     InternalStabilityWarning,
     NotExactError,
     characteristic_polynomial,
@@ -44,6 +37,9 @@ from derivations import (  # noqa: E402
     step_response,
     zoh_discretize,
 )
+from tests.references import sampled_loop_output, sequence
+
+ROOT = Path(__file__).resolve().parents[1]
 
 s, z = sp.symbols("s z")
 k = sp.Symbol("k", integer=True, nonnegative=True)
