@@ -9,13 +9,17 @@
 #   make translations -- update the Japanese catalogs from the notebooks, list what to translate
 #   make docs       -- the HTML site with the API reference in build/site/
 #   make bench      -- the benchmarks -> bench/RESULTS.md, bench/RESULTS_plants.md
+#   make test-min   -- the fast core and lab tests with the oldest supported dependencies
+#                      (requirements-min.txt) in .venv-min/
+#   make test-pythons -- the fast suite on Python 3.11, 3.12, 3.13 (pyenv's, when present)
+# Without make (Windows): python -m tools.tasks <task>, see CONTRIBUTING.md.
 PYTHON ?= python3
 VENV   := .venv
 PY     := $(VENV)/bin/python
 STAMP  := $(VENV)/.installed
 PYTEST := $(PY) -m pytest -q -n 2 --dist loadscope
 
-.PHONY: handouts test check lint format notebooks translations docs bench clean
+.PHONY: handouts test check lint format notebooks translations docs bench clean test-min test-pythons
 
 # (Re)install when the pins or the package metadata change.
 $(STAMP): environment.txt pyproject.toml
@@ -68,6 +72,27 @@ bench: $(STAMP)
 	$(PY) -m bench.bench_lab
 	$(PY) -m bench.bench_builder
 	$(PY) -m bench.bench_handouts
+
+# The fast tests (not the notebooks, PDFs, site or tools) in a given venv: the
+# doctests of derivations/ and tests/ outside tests/tools; no nbval, no xdist.
+FAST_TESTS := -m pytest -q -p no:cacheprovider -o addopts= --strict-markers --doctest-modules \
+	-m "not slow" tests derivations --ignore=tests/tools
+
+# The floors of pyproject.toml's dependencies, tested: .venv-min/ from
+# requirements-min.txt (exact pins), the package installed without its deps.
+MIN_VENV := .venv-min
+test-min:
+	@test -x $(MIN_VENV)/bin/python || $(PYTHON) -m venv $(MIN_VENV)
+	$(MIN_VENV)/bin/python -m pip install --quiet --disable-pip-version-check -r requirements-min.txt
+	PYTHONWARNINGS=ignore $(MIN_VENV)/bin/python -m pip install --quiet --disable-pip-version-check --no-deps -e .
+	$(MIN_VENV)/bin/python -m pip check
+	$(MIN_VENV)/bin/python $(FAST_TESTS)
+
+# The fast suite on each supported Python (the pins of environment.txt that the
+# tests need); an interpreter that is not installed is skipped with a message.
+PYTHONS ?= 3.11:python3.11 3.12:/root/.pyenv/versions/3.12.1/bin/python3 3.13:/root/.pyenv/versions/3.13.0/bin/python3
+test-pythons:
+	$(PYTHON) -m tools.tasks test-pythons $(PYTHONS)
 
 clean:
 	rm -rf build

@@ -97,10 +97,19 @@ def test_wheel_contents(wheel):
     ):
         assert required in names
     assert any(n.endswith(".dist-info/licenses/LICENSE") for n in names)
-    assert any(n.endswith(".dist-info/licenses/LICENSES/CC-BY-4.0.txt") for n in names)
+    assert any(
+        n.endswith(".dist-info/licenses/LICENSES/LicenseRef-servo-z-lab-report.txt") for n in names
+    )
+    # the CC BY 4.0 material (notebooks' prose, handouts, site) is not in the wheel
+    assert not any(n.endswith(".ipynb") or n.endswith(".pdf") for n in names)
     metadata = next(n for n in names if n.endswith(".dist-info/METADATA"))
     text = zipfile.ZipFile(wheel).read(metadata).decode()
-    assert "Name: servo-z" in text and "License-Expression: BSD-3-Clause" in text
+    assert "Name: servo-z" in text and (
+        "License-Expression: BSD-3-Clause AND LicenseRef-servo-z-lab-report" in text
+    )
+    assert "Project-URL: Repository, https://github.com/servo-z/servo-z" in text
+    assert "Classifier: Programming Language :: Python :: 3.13" in text
+    assert "Requires-Dist: sympy>=1.13.3" in text
     report = zipfile.ZipFile(wheel).read("derivations/lab/data/report_2016.txt").decode()
     assert not re.search(r"\b1[0-9]10[0-9]{4}\b", report) and "省略" in report
 

@@ -76,8 +76,51 @@ def test_figures_change_no_global_setting():
 def test_versions_agree():
     meta = tomllib.loads((ROOT / "pyproject.toml").read_text())["project"]
     assert derivations.__version__ == meta["version"]
-    assert meta["name"] == "servo-z" and meta["license"] == "BSD-3-Clause"
+    assert meta["name"] == "servo-z"
     assert f"version: {meta['version']}\n" in (ROOT / "CITATION.cff").read_text()
+
+
+def test_licence_covers_what_the_distribution_ships():
+    meta = tomllib.loads((ROOT / "pyproject.toml").read_text())["project"]
+    # the code, and the bundled report and runs (derivations/lab/data/), which have their own terms
+    assert meta["license"] == "BSD-3-Clause AND LicenseRef-servo-z-lab-report"
+    for name in meta["license-files"]:
+        assert (ROOT / name).is_file(), name
+    assert "LICENSES/LicenseRef-servo-z-lab-report.txt" in meta["license-files"]
+
+
+def test_metadata_for_the_package_index():
+    import re
+
+    meta = tomllib.loads((ROOT / "pyproject.toml").read_text())["project"]
+    assert set(meta["urls"]) == {"Homepage", "Repository", "Documentation", "Changelog", "Issues"}
+    repository = meta["urls"]["Repository"]
+    assert f'repository-code: "{repository}"' in (ROOT / "CITATION.cff").read_text()
+    assert all(url.startswith(repository) for url in meta["urls"].values())
+    for version in ("3.11", "3.12", "3.13"):
+        assert f"Programming Language :: Python :: {version}" in meta["classifiers"]
+    # the index shows README.md without the repository: every link must be absolute
+    readme = (ROOT / "README.md").read_text(encoding="utf-8")
+    relative = [
+        t for t in re.findall(r"\]\(([^)]+)\)", readme) if not t.startswith(("https://", "#"))
+    ]
+    assert not relative, relative
+
+
+def test_every_dependency_has_the_tested_floor():
+    """pyproject's lower bounds are exactly the pins of requirements-min.txt (make test-min)."""
+    meta = tomllib.loads((ROOT / "pyproject.toml").read_text())["project"]
+    floors = {}
+    for line in (ROOT / "requirements-min.txt").read_text().splitlines():
+        line = line.split("#", 1)[0].strip()
+        if line:
+            name, version = line.split("==")
+            floors[name] = version
+    required = meta["dependencies"] + meta["optional-dependencies"]["control"]
+    for requirement in required:
+        name, sep, version = requirement.partition(">=")
+        assert sep and floors.get(name) == version, requirement
+    assert floors["sympy"] == "1.13.3"  # 1.12 has no Matrix.to_DM (issue #24)
     assert f"## [{meta['version']}]" in (ROOT / "CHANGELOG.md").read_text()
 
 
