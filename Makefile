@@ -74,7 +74,8 @@ bench: $(STAMP)
 	$(PY) -m bench.bench_handouts
 
 # The fast tests (not the notebooks, PDFs, site or tools) in a given venv: the
-# doctests of derivations/ and tests/ outside tests/tools; no nbval, no xdist.
+# doctests of derivations/ and tests/ outside tests/tools; no nbval, no xdist;
+# hypothesis with 5 examples per property, as in `make check`.
 FAST_TESTS := -m pytest -q -p no:cacheprovider -o addopts= --strict-markers --doctest-modules \
 	-m "not slow" tests derivations --ignore=tests/tools
 
@@ -86,7 +87,7 @@ test-min:
 	$(MIN_VENV)/bin/python -m pip install --quiet --disable-pip-version-check -r requirements-min.txt
 	PYTHONWARNINGS=ignore $(MIN_VENV)/bin/python -m pip install --quiet --disable-pip-version-check --no-deps -e .
 	$(MIN_VENV)/bin/python -m pip check
-	$(MIN_VENV)/bin/python $(FAST_TESTS)
+	SERVO_Z_EXAMPLES=5 $(MIN_VENV)/bin/python $(FAST_TESTS)
 
 # The fast suite on each supported Python (the pins of environment.txt that the
 # tests need); an interpreter that is not installed is skipped with a message.

@@ -33,6 +33,28 @@ autodoc_typehints = "none"
 numpydoc_show_class_members = False
 numpydoc_xref_param_type = False
 numpydoc_class_members_toctree = False
+# Every documented docstring is validated while the site builds (a failure is
+# a warning, and the build treats warnings as errors). "all" then the checks
+# left out: those the present docstrings do not meet yet (parameters without a
+# description, unnamed returns, an example or an extended summary on every
+# object, a See Also on every object) -- remove one from the list to enforce it.
+numpydoc_validation_checks = {
+    "all",
+    "ES01",  # no extended summary
+    "EX01",  # no Examples section
+    "GL08",  # no docstring (the command's main(): its page is api/cli)
+    "PR01",  # a parameter not documented (dataclass fields, keyword-only options)
+    "PR07",  # a parameter without a description
+    "RT01",  # no Returns section (a few short helpers)
+    "RT03",  # a return value without a description
+    "RT04",  # a return description not starting with a capital
+    "SA01",  # no See Also section
+    "SS05",  # summary not in the infinitive ("Returns" rather than "Return")
+    "SS06",  # summary over one line
+    "YD01",  # no Yields section (context managers)
+}
+# Module constants (ALL_CAPS) are described by a ``#:`` comment, not a numpydoc docstring.
+numpydoc_validation_exclude = {r"\.[A-Z][A-Z0-9_]*$"}
 
 html_theme = "furo"
 html_title = f"servo-z {release}"

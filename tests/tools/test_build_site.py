@@ -1,7 +1,5 @@
 """make docs: the HTML site builds without a warning and documents every public name."""
 
-import importlib
-
 import pytest
 
 import derivations
@@ -21,15 +19,13 @@ def test_site_builds_without_warnings_and_documents_the_api(site, capfd):
     captured = capfd.readouterr()
     assert "WARNING" not in captured.err and "ERROR" not in captured.err, captured.err
     html = "".join(p.read_text(encoding="utf-8") for p in (site / "api").glob("*.html"))
-    missing = []
-    for name in derivations.__all__:
-        obj = getattr(derivations, name)
-        module = getattr(obj, "__module__", None)
-        if module is None or not hasattr(importlib.import_module(module), name):
-            continue  # constants (DID_NOT_SETTLE) are documented with their module
-        if f'id="{module}.{name}"' not in html:
-            missing.append(f"{module}.{name}")
+    # every exported name under the path users import it from (tests/test_api_reference.py
+    # checks the sources; this checks that the entries render)
+    missing = [n for n in derivations.__all__ if f'id="derivations.{n}"' not in html]
     assert not missing, f"no API entry for {missing}"
+    cli = (site / "api" / "cli.html").read_text(encoding="utf-8")
+    for option in ("--batch", "--format", "--lang", "--strict"):
+        assert f'id="cmdoption-servo-z-analyse{option[1:]}"' in cli, option
     for nb in ("01_pulse_transfer_function", "04_experiment", "05_errata"):
         page = (site / "notebooks" / f"{nb}.html").read_text(encoding="utf-8")
         assert "<img" in page or nb == "05_errata"
