@@ -74,10 +74,11 @@ bench: $(STAMP)
 	$(PY) -m bench.bench_handouts
 
 # The fast tests (not the notebooks, PDFs, site or tools) in a given venv: the
-# doctests of derivations/ and tests/ outside tests/tools; no nbval, no xdist;
+# doctests of derivations/ (but the notebook helpers, which need the `notebook`
+# extra) and tests/ outside tests/tools; no nbval, no xdist;
 # hypothesis with 5 examples per property, as in `make check`.
 FAST_TESTS := -m pytest -q -p no:cacheprovider -o addopts= --strict-markers --doctest-modules \
-	-m "not slow" tests derivations --ignore=tests/tools
+	-m "not slow" tests derivations --ignore=tests/tools --ignore=derivations/presentation/notebook.py
 
 # The floors of pyproject.toml's dependencies, tested: .venv-min/ from
 # requirements-min.txt (exact pins), the package installed without its deps.

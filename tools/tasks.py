@@ -45,7 +45,9 @@ FAST_TESTS = [
     "tests",
     "derivations",
     "--ignore=tests/tools",
+    "--ignore=derivations/presentation/notebook.py",  # needs the `notebook` extra
 ]
+FAST_ENV = {"SERVO_Z_EXAMPLES": "5"}  # hypothesis examples per property, as in make check
 # what the fast tests import: their pins are taken from environment.txt
 FAST_TEST_NEEDS = (
     "sympy",
@@ -157,7 +159,7 @@ def test_min() -> None:
     run([py, *PIP_QUIET, "-r", "requirements-min.txt"])
     run([py, *PIP_QUIET, "--no-deps", "-e", "."], env=_quiet_env())
     run([py, "-m", "pip", "check"])
-    run([py, *FAST_TESTS])
+    run([py, *FAST_TESTS], env={**os.environ, **FAST_ENV})
 
 
 def pins(path: Path, names: tuple[str, ...]) -> list[str]:
@@ -192,7 +194,8 @@ def test_pythons(specs: list[str]) -> None:
         run([py, *PIP_QUIET, *requirements])
         run([py, *PIP_QUIET, "--no-deps", "-e", "."], env=_quiet_env())
         print(f"+ {py} {' '.join(FAST_TESTS)}", flush=True)
-        status = subprocess.call([str(py), *FAST_TESTS], cwd=ROOT)
+        env = {**os.environ, **FAST_ENV}
+        status = subprocess.call([str(py), *FAST_TESTS], cwd=ROOT, env=env)
         results.append((version, "passed" if status == 0 else f"FAILED (exit {status})"))
     for version, result in results:
         print(f"Python {version}: {result}")
