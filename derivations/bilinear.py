@@ -49,6 +49,12 @@ def bilinear(poly: ExprLike, z: sp.Symbol, w: sp.Symbol, mapping: str = "standar
         where ``P(-1)`` (``P(1)``) vanishes, which the w-plane conditions
         already exclude (their leading coefficient must be positive).
 
+    See Also
+    --------
+    routh_array : The Routh array of the mapped polynomial.
+    hurwitz_conditions : Its Hurwitz stability conditions.
+    jury_conditions : The z-plane test, without the mapping.
+
     Examples
     --------
     >>> import sympy as sp

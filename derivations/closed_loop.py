@@ -63,6 +63,12 @@ def characteristic_polynomial(C, G, z):
     coefficient holds the gain, as ``1 + 2K``) it is left as ``D + N`` so that
     it stays a polynomial in the gain.  Its roots are the closed-loop poles.
 
+    See Also
+    --------
+    closed_loop : The closed-loop transfer function itself.
+    stable_interval : The parameter values for which its roots are inside the unit circle.
+    jury_conditions : The Jury test on it.
+
     Examples
     --------
     >>> import sympy as sp
@@ -81,6 +87,13 @@ def characteristic_polynomial(C, G, z):
 
 def closed_loop(C, G, z):
     """Closed-loop pulse transfer function ``C G / (1 + C G)``.
+
+    See Also
+    --------
+    characteristic_polynomial : Its denominator.
+    zoh_discretize : The pulse transfer function of a continuous plant.
+    difference_equation : The recursion it stands for.
+    step_response : Its exact step response.
 
     Examples
     --------
@@ -105,6 +118,11 @@ def difference_equation(H, z, k, y=sp.Function("y"), u=sp.Function("u")):
 
     ``H = (b_0 z^m + ...) / (z^n + a_1 z^{n-1} + ...)`` becomes
     ``y(k) = -a_1 y(k-1) - ... + b_0 u(k-n+m) + ...`` (shift form).
+
+    See Also
+    --------
+    closed_loop : The transfer function to write as a recursion.
+    evaluate_sequence : Numbers of a sequence, to check the recursion.
 
     Examples
     --------

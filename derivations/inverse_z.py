@@ -162,6 +162,12 @@ def inverse_z(F: ExprLike, z: sp.Symbol, k: sp.Symbol, form: str = "auto") -> sp
         has an improper z-transform), if a regime's condition cannot be
         solved (the message names it), or ``form="radicals"`` is impossible.
 
+    See Also
+    --------
+    step_response : The inverse z-transform of a closed loop's response to a step.
+    evaluate_sequence : Numbers of the sequence it returns.
+    difference_equation : The recursion the sequence satisfies.
+
     Notes
     -----
     Partial fractions of ``F(z)/z``: Ogata, *Discrete-Time Control Systems*,

@@ -63,6 +63,11 @@ def jury_table(poly: ExprLike, z: sp.Symbol) -> list[list[sp.Expr]]:
     ``b_k = det [[a_n, a_{n-1-k}], [a_0, a_{k+1}]]`` (Ogata's table prints each
     row forwards and backwards).
 
+    See Also
+    --------
+    jury_conditions : The stability conditions read from the table.
+    routh_array : The w-plane alternative.
+
     Examples
     --------
     >>> import sympy as sp
@@ -93,6 +98,12 @@ def jury_conditions(poly: ExprLike, z: sp.Symbol) -> list[sp.Basic]:
     list of Relational
         ``n + 1`` strict inequalities, left unevaluated so that each can be
         read; ``sp.simplify`` decides those fixed by assumptions.
+
+    See Also
+    --------
+    jury_table : The table they are read from.
+    stable_interval : The exact set of parameter values that meets them.
+    hurwitz_conditions : The same question through the w-plane.
 
     Notes
     -----

@@ -183,6 +183,11 @@ def step_metrics(t, y, r, band=0.05, *, final=None, convention="servo-z") -> Ste
         Times in the units of ``t``; ``DID_NOT_SETTLE``/``DID_NOT_RISE`` where
         the data give no value.
 
+    See Also
+    --------
+    step_response : The exact response to sample.
+    evaluate_sequence : Its numbers, to give here.
+
     Examples
     --------
     >>> m = step_metrics([0, 1, 2, 3, 4, 5], [0, 0.5, 0.95, 1.1, 1.0, 1.0], r=1)

@@ -63,6 +63,12 @@ def evaluate_sequence(f, k, samples, dps: int = 30, subs: dict | None = None) ->
     -------
     list of sympy.Float (or complex ``Float`` sums for complex sequences)
 
+    See Also
+    --------
+    inverse_z : A closed-form sequence to evaluate.
+    step_response : A closed-form step response to evaluate.
+    step_metrics : The metrics of the numbers.
+
     Examples
     --------
     >>> import sympy as sp

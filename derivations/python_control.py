@@ -93,6 +93,11 @@ def to_control(H, z, T, subs=None, name=None):
     MissingDependencyError
         python-control is not installed (``pip install 'servo-z[control]'``).
 
+    See Also
+    --------
+    from_control : The way back.
+    zoh_discretize : The pulse transfer function to convert.
+
     Examples
     --------
     >>> import sympy as sp
@@ -181,6 +186,11 @@ def from_control(sys, z, *, rationalize: float | None = None) -> ControlTransfer
     -------
     ControlTransferFunction
         The named tuple ``(expr, dt)``, both exact.
+
+    See Also
+    --------
+    to_control : The way there.
+    closed_loop : A closed loop of what it returns.
 
     Examples
     --------

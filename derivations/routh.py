@@ -33,6 +33,12 @@ def routh_array(
     positive symbol: take the limit ``epsilon -> 0+``); a row of zeros is
     replaced by the derivative of the auxiliary polynomial of the row above.
 
+    See Also
+    --------
+    bilinear : The z-to-w mapping that gives the polynomial.
+    hurwitz_conditions : The conditions without the array's divisions.
+    jury_table : The z-plane table.
+
     Examples
     --------
     >>> import sympy as sp
@@ -71,6 +77,11 @@ def routh_array(
 def hurwitz_matrix(poly: ExprLike, w: sp.Symbol) -> sp.Matrix:
     """The ``n x n`` Hurwitz matrix ``H_ij = a_{2j-i}`` (1-based, a_k = 0 outside 0..n).
 
+    See Also
+    --------
+    hurwitz_minors : Its leading principal minors.
+    hurwitz_conditions : The stability conditions.
+
     Examples
     --------
     >>> import sympy as sp
@@ -92,6 +103,11 @@ def hurwitz_matrix(poly: ExprLike, w: sp.Symbol) -> sp.Matrix:
 def hurwitz_minors(poly: ExprLike, w: sp.Symbol) -> list[sp.Expr]:
     """Leading principal minors ``Delta_1 .. Delta_n`` of the Hurwitz matrix, factored.
 
+    See Also
+    --------
+    hurwitz_matrix : The matrix they are taken from.
+    hurwitz_conditions : The stability conditions they give.
+
     Examples
     --------
     >>> import sympy as sp
@@ -110,6 +126,13 @@ def hurwitz_conditions(poly: ExprLike, w: sp.Symbol) -> list[sp.Basic]:
     coefficient is known to be negative is first multiplied by -1 (same
     roots).  When the sign of ``a_0`` is unknown the conditions include
     ``a_0 > 0`` and so describe that case only.
+
+    See Also
+    --------
+    bilinear : The z-to-w mapping.
+    hurwitz_minors : The minors they are built on.
+    routh_array : The Routh array of the same polynomial.
+    stable_interval : The exact set of parameter values that meets them.
 
     Examples
     --------

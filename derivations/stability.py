@@ -152,6 +152,11 @@ def is_schur_stable(coefficients) -> bool:
     recursion, each sign proved by interval arithmetic.  Strings are refused,
     never evaluated.
 
+    See Also
+    --------
+    stable_interval : The parameter values for which a polynomial is Schur stable.
+    jury_conditions : The conditions as expressions.
+
     Examples
     --------
     >>> import sympy as sp
@@ -439,6 +444,13 @@ def stable_interval(poly, z, param):
         declared integer (the set is over the reals: intersect it with
         ``sp.S.Integers`` yourself, e.g. ``stable_interval(...).intersect(
         sp.S.Integers)`` for a numeric set).
+
+    See Also
+    --------
+    characteristic_polynomial : The polynomial of a closed loop.
+    jury_conditions : The z-plane conditions.
+    hurwitz_conditions : The w-plane conditions.
+    is_schur_stable : The test for numeric coefficients.
 
     Notes
     -----

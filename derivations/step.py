@@ -14,6 +14,13 @@ def step_response(H, z, k, r=1, form="auto"):
     ``Y(z) = H(z) r z/(z - 1)`` inverted with :func:`inverse_z`, so the result
     is valid for every ``k >= 0`` and covers every pole-structure regime.
 
+    See Also
+    --------
+    closed_loop : The transfer function to give it.
+    inverse_z : The inverse z-transform it uses.
+    step_metrics : Rise time, overshoot and settling of the sampled response.
+    evaluate_sequence : Numbers of the response.
+
     Examples
     --------
     >>> import sympy as sp

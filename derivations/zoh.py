@@ -316,6 +316,12 @@ def zoh_discretize(G, s, z, T, delay=0):
     TypeError
         A non-integer ``delay`` or arguments that are not SymPy objects.
 
+    See Also
+    --------
+    closed_loop : The closed loop of a controller and this plant.
+    characteristic_polynomial : Its denominator, for the stability tests.
+    to_control : The same plant as a python-control TransferFunction.
+
     Notes
     -----
     Ogata, *Discrete-Time Control Systems*, 2nd ed., Prentice Hall 1995,

@@ -128,3 +128,17 @@ def test_command_line_page_has_every_option():
         assert any(all(f in line for f in flags) for line in options), flags
     assert "\\*.csv" in page  # help text is literal, not emphasis
     assert "servo-z-analyse --batch runs --format csv" in page  # the examples of --help
+
+
+def test_core_functions_cross_reference_each_other():
+    """Every core function of derivations/*.py has a numpydoc See Also of exported names."""
+    for name in derivations.__all__:
+        obj = getattr(derivations, name)
+        if not inspect.isfunction(obj) or obj.__module__.count(".") != 1:
+            continue  # the lab's names (derivations.lab.*) are not the core
+        doc = inspect.getdoc(obj) or ""
+        assert "See Also\n--------\n" in doc, name
+        section = doc.split("See Also\n--------\n", 1)[1].split("\n\n", 1)[0]
+        for line in section.splitlines():
+            target = line.split(" : ", 1)[0].strip()
+            assert target in derivations.__all__, (name, target)
