@@ -70,9 +70,9 @@ DEFAULT_PYTHONS = (
 PIP_QUIET = ["-m", "pip", "install", "--quiet", "--disable-pip-version-check"]
 
 
-def venv_python(venv: Path) -> Path:
-    """The interpreter of a venv, on Windows and elsewhere."""
-    if os.name == "nt":
+def venv_python(venv: Path, os_name: str | None = None) -> Path:
+    """The interpreter of a venv, on Windows (``os.name == "nt"``) and elsewhere."""
+    if (os_name or os.name) == "nt":
         return venv / "Scripts" / "python.exe"
     return venv / "bin" / "python"
 
