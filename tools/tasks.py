@@ -60,6 +60,9 @@ FAST_TEST_NEEDS = (
     "polib",
     "pytest",
     "hypothesis",
+    # the `notebook` extra, for the doctests of derivations.presentation.notebook
+    "ipykernel",
+    "ipywidgets",
 )
 # make test-pythons: the interpreters of the machine this project is tested on
 DEFAULT_PYTHONS = (
@@ -193,9 +196,11 @@ def test_pythons(specs: list[str]) -> None:
             run([found, "-m", "venv", venv])
         run([py, *PIP_QUIET, *requirements])
         run([py, *PIP_QUIET, "--no-deps", "-e", "."], env=_quiet_env())
-        print(f"+ {py} {' '.join(FAST_TESTS)}", flush=True)
         env = {**os.environ, **FAST_ENV}
-        status = subprocess.call([str(py), *FAST_TESTS], cwd=ROOT, env=env)
+        # every doctest, the notebook helpers' too (the `notebook` extra is installed here)
+        fast = [a for a in FAST_TESTS if a != "--ignore=derivations/presentation/notebook.py"]
+        print(f"+ {py} {' '.join(fast)}", flush=True)
+        status = subprocess.call([str(py), *fast], cwd=ROOT, env=env)
         results.append((version, "passed" if status == 0 else f"FAILED (exit {status})"))
     for version, result in results:
         print(f"Python {version}: {result}")
