@@ -104,6 +104,7 @@ def stage(src: Path) -> None:
     shutil.copytree(ROOT / "docs", src)
     from derivations.lab.analyse import _parser  # noqa: PLC0415  (the lab only when building)
 
+    (src / "api").mkdir(exist_ok=True)
     (src / "api" / "cli.rst").write_text(cli_page(_parser()), encoding="utf-8")
     (src / "notebooks").mkdir()
     for nb in sorted((ROOT / "notebooks").glob("[0-9][0-9]_*.ipynb")):
