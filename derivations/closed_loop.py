@@ -146,6 +146,12 @@ def characteristic_polynomial(C, G, z, *, internal: bool = True):
         holds the gain, as ``1 + 2K``) left as is so that it stays a
         polynomial in the gain.  Its roots are the closed-loop poles.
 
+    See Also
+    --------
+    closed_loop : The closed-loop transfer function itself.
+    stable_interval : The parameter values for which its roots are inside the unit circle.
+    jury_conditions : The Jury test on it.
+
     Examples
     --------
     >>> import sympy as sp
@@ -189,6 +195,13 @@ def closed_loop(C, G, z):
     stability with :func:`characteristic_polynomial`).  A ``Piecewise``
     ``C`` or ``G`` gives a ``Piecewise`` with the same conditions.
 
+    See Also
+    --------
+    characteristic_polynomial : Its denominator.
+    zoh_discretize : The pulse transfer function of a continuous plant.
+    difference_equation : The recursion it stands for.
+    step_response : Its exact step response.
+
     Examples
     --------
     >>> import sympy as sp
@@ -216,6 +229,11 @@ def difference_equation(H, z, k, y=sp.Function("y"), u=sp.Function("u")):
 
     ``H = (b_0 z^m + ...) / (z^n + a_1 z^{n-1} + ...)`` becomes
     ``y(k) = -a_1 y(k-1) - ... + b_0 u(k-n+m) + ...`` (shift form).
+
+    See Also
+    --------
+    closed_loop : The transfer function to write as a recursion.
+    evaluate_sequence : Numbers of a sequence, to check the recursion.
 
     Examples
     --------

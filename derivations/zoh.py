@@ -414,6 +414,12 @@ def zoh_discretize(G, s, z, T, delay=0, *, delay_fraction=None):
         A fractional delay with an irreducible factor of degree 6 (exact,
         it would take minutes; the message names the alternatives).
 
+    See Also
+    --------
+    closed_loop : The closed loop of a controller and this plant.
+    characteristic_polynomial : Its denominator, for the stability tests.
+    to_control : The same plant as a python-control TransferFunction.
+
     Notes
     -----
     Ogata, *Discrete-Time Control Systems*, 2nd ed., Prentice Hall 1995,
