@@ -76,6 +76,12 @@ def discrete_pid(Kp, Ki, Kd, T, z, form: str = "backward") -> sp.Expr:
     form : {"backward", "forward", "tustin"}
         The forward form of a derivative is not causal: ``Kd`` must be 0.
 
+    See Also
+    --------
+    discrete_pi : Without the derivative term.
+    c2d : Any s-domain controller mapped to z.
+    place_gains : Gains for given closed-loop poles.
+
     Examples
     --------
     >>> import sympy as sp
@@ -97,6 +103,12 @@ def discrete_pid(Kp, Ki, Kd, T, z, form: str = "backward") -> sp.Expr:
 
 def discrete_pi(Kp, Ki, T, z, form: str = "backward") -> sp.Expr:
     """``Kp + Ki I(z)``: ``I = T z/(z - 1)`` (backward), ``T/(z - 1)``, ``T (z + 1)/(2 (z - 1))``.
+
+    See Also
+    --------
+    discrete_pid : With a derivative term.
+    stable_region : The stable (Kp, Ki) region.
+    c2d : Any s-domain controller mapped to z.
 
     Examples
     --------
@@ -189,6 +201,12 @@ def c2d(
     ``k > 0``).  FOH is the triangle hold ``(z - 1)/T`` times the ZOH of
     ``C(s)/s`` (Franklin--Powell--Workman §6.3.2).
 
+    See Also
+    --------
+    zoh_discretize : The ZOH pulse transfer function of a plant.
+    lead_lag : A lead or lag compensator mapped to z.
+    discrete_pid : PID in its discrete forms.
+
     Examples
     --------
     >>> import sympy as sp
@@ -231,6 +249,11 @@ def c2d(
 
 def lead_lag(K, zero, pole, T, z, method: str = "tustin", **options) -> sp.Expr:
     """``K (s + zero)/(s + pole)`` mapped by :func:`c2d` (a lead when ``zero < pole``).
+
+    See Also
+    --------
+    c2d : The maps it uses.
+    discrete_pid : PID in its discrete forms.
 
     Examples
     --------
@@ -292,6 +315,12 @@ def deadbeat(G, z, input: str = "step", *, ripple_free: bool = True) -> Deadbeat
     -----
     Ogata, *Discrete-Time Control Systems*, 2nd ed., §4-6 (deadbeat response;
     ripple-free design); Åström--Wittenmark §5.4.
+
+    See Also
+    --------
+    place_gains : Gains for given closed-loop poles.
+    closed_loop : The loop it designs.
+    step_response : Its exact response.
 
     Examples
     --------
@@ -376,6 +405,10 @@ def _check_cancellable(poly: sp.Poly, z: sp.Symbol, what: str, allow_one: bool =
 def poles_from_damping(zeta, omega_n, T) -> tuple[sp.Expr, sp.Expr]:
     """The z-plane pair ``e^{sT}``, ``s = -zeta w_n +- i w_n sqrt(1 - zeta^2)`` (``0 <= zeta < 1``).
 
+    See Also
+    --------
+    place_gains : Gains that put the poles there.
+
     Examples
     --------
     >>> import sympy as sp
@@ -402,6 +435,11 @@ def place_gains(C, G, z, gains, poles) -> dict:
     ``prod (z - p)`` over ``poles`` (``n`` of them, conjugates in pairs):
     ``n`` equations in the gains, solved exactly.  Refused when the
     structure cannot reach those poles (no solution) or leaves them free.
+
+    See Also
+    --------
+    poles_from_damping : Poles in z for a damping ratio and natural frequency.
+    deadbeat : All poles at the origin.
 
     Examples
     --------

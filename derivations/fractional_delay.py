@@ -62,6 +62,11 @@ def _check_fraction(lam, name: str = "lam") -> sp.Expr:
 def fractional_report_plant(lam, z, T) -> sp.Expr:
     """``T ((1 - lam) z + lam) / (z (z - 1))``: ZOH of 1/s delayed by ``lam T``.
 
+    See Also
+    --------
+    fractional_report_polynomial : Its closed loop's characteristic polynomial.
+    zoh_discretize : The general modified z-transform.
+
     Examples
     --------
     >>> import sympy as sp
@@ -77,6 +82,11 @@ def fractional_report_plant(lam, z, T) -> sp.Expr:
 
 def fractional_report_polynomial(lam, z, g, T) -> sp.Expr:
     """``z (z - 1) + g T ((1 - lam) z + lam)``: the loop's characteristic polynomial.
+
+    See Also
+    --------
+    fractional_report_plant : The plant it comes from.
+    fractional_gain_bound : Its stable bound in closed form.
 
     Examples
     --------
@@ -99,6 +109,11 @@ def fractional_gain_bound(lam, T=1) -> sp.Expr:
     symbol ``lam`` a ``Piecewise`` (valid for ``0 <= lam < 1``, which the
     caller states).  The lower bound is always 0.
 
+    See Also
+    --------
+    derived_fractional_gain_bound : The same bound derived from the Jury conditions.
+    fractional_report_polynomial : The characteristic polynomial it bounds.
+
     Examples
     --------
     >>> import sympy as sp
@@ -118,6 +133,11 @@ def fractional_gain_bound(lam, T=1) -> sp.Expr:
 
 def fractional_stable_gain_interval(lam, z, g, T) -> sp.Set:
     """Exact stable set of ``g`` for a number ``lam`` (derived by :func:`stable_interval`).
+
+    See Also
+    --------
+    fractional_gain_bound : The same bound in closed form.
+    stable_interval : The general method.
 
     Examples
     --------
@@ -164,6 +184,11 @@ def derived_fractional_gain_bound(lam: sp.Symbol) -> sp.Expr:
     ``(0, 1)`` one evaluation decides which bound is active.  Returns a
     ``Piecewise`` in ``lam`` on ``[0, 1)`` (checked to agree with
     :func:`fractional_gain_bound`).
+
+    See Also
+    --------
+    fractional_gain_bound : The same bound in closed form.
+    fractional_stable_gain_interval : The bound through stable_interval.
 
     Examples
     --------

@@ -136,6 +136,11 @@ def frequency_response(L, z, T, omega=None) -> sp.Expr:
         ``L`` with ``z = exp(i omega T)``; periodic in ``omega`` with period
         ``2 pi/T``, conjugate-symmetric about ``omega = pi/T`` (Nyquist).
 
+    See Also
+    --------
+    margins : Gain, phase and delay margins from it.
+    root_locus_features : The same loop's root locus.
+
     Examples
     --------
     >>> import sympy as sp
@@ -503,6 +508,12 @@ def margins(L, z, T) -> Margins:
     Franklin, Powell & Workman, *Digital Control of Dynamic Systems*, ch. 7
     (gain and phase margins in z); Ogata, *Discrete-Time Control Systems*,
     2nd ed., ch. 4.
+
+    See Also
+    --------
+    frequency_response : The loop on the unit circle.
+    stable_interval : The stable gains; the gain margin is its bound over the gain.
+    root_locus_features : Where the locus crosses the circle.
 
     Examples
     --------

@@ -68,6 +68,11 @@ def modified_pulse_transfer(G, s, z, T, theta):
     ``h`` is the step response of ``G(s)``; ``theta`` the offset in
     ``[0, T)``.  At ``theta = 0`` this is the ZOH pulse transfer function.
 
+    See Also
+    --------
+    intersample_response : The output between samples from it.
+    zoh_discretize : The pulse transfer function at the samples.
+
     Examples
     --------
     >>> import sympy as sp
@@ -154,6 +159,11 @@ def intersample_response(G, s, C, z, T, k, theta, *, delay: int = 0, r=1, form: 
     NotExactError
         If the plant's poles have no explicit form (the message names the
         alternative).
+
+    See Also
+    --------
+    modified_pulse_transfer : The transform it inverts.
+    step_response : The same response at the sampling instants.
 
     Examples
     --------

@@ -206,6 +206,11 @@ def root_locus_features(L, z) -> LocusFeatures:
     z, which are those of the s-plane; the stability boundary is the unit circle);
     Franklin, Powell & Workman, *Digital Control of Dynamic Systems*, ch. 7.
 
+    See Also
+    --------
+    margins : The margins of the same loop.
+    stable_interval : The stable gains.
+
     Examples
     --------
     >>> import sympy as sp

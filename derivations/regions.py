@@ -111,6 +111,12 @@ def stable_region(P, z, parameters, theta=None) -> StableRegion:
     D-decomposition: Åström--Wittenmark, *Computer-Controlled Systems*,
     3rd ed., §3.3.
 
+    See Also
+    --------
+    stable_interval : One parameter instead of two.
+    jury_conditions : The conditions it simplifies.
+    report_pi_polynomial : The report's loop under PI control.
+
     Examples
     --------
     >>> import sympy as sp
@@ -164,6 +170,11 @@ def report_pi_polynomial(z, p, q) -> sp.Expr:
 
     ``p = Kp T`` and ``q = Ki T^2``: the characteristic polynomial
     ``z (z - 1)^2 + T (Kp (z - 1) + Ki T z)`` in normalised gains.
+
+    See Also
+    --------
+    stable_region : Its stable (Kp T, Ki T^2) region.
+    discrete_pi : The controller it holds.
 
     Examples
     --------

@@ -47,6 +47,11 @@ def _positive(value, name: str) -> sp.Expr:
 def period_from_rise_time(rise_time, samples=(4, 10)) -> tuple[sp.Expr, sp.Expr]:
     """``(t_r / N_max, t_r / N_min)``: the range of ``T`` giving ``N`` samples per rise time.
 
+    See Also
+    --------
+    period_from_crossover : The rule from the crossover frequency.
+    alias_frequency : Where a disturbance appears when sampled.
+
     Examples
     --------
     >>> import sympy as sp
@@ -67,6 +72,11 @@ CROSSOVER_PRODUCT = (sp.Rational(15, 100), sp.Rational(1, 2))
 def period_from_crossover(omega_c, product=CROSSOVER_PRODUCT) -> tuple[sp.Expr, sp.Expr]:
     """``(0.15/omega_c, 0.5/omega_c)``: the range of ``T`` for ``omega_c T`` in ``product``.
 
+    See Also
+    --------
+    period_from_rise_time : The rule from the rise time.
+    margins : The crossover frequency of a loop.
+
     Examples
     --------
     >>> period_from_crossover(10)
@@ -81,6 +91,11 @@ def alias_frequency(frequency, T) -> sp.Expr:
     """Frequency (same unit as ``1/T``) at which a sinusoid of ``frequency`` appears when sampled.
 
     ``|f - k/T|``, ``k = round(f T)``: between 0 and the Nyquist frequency ``1/(2T)``.
+
+    See Also
+    --------
+    period_from_rise_time : A period from the loop's rise time.
+    quantisation_limits : What the sensor's resolution allows at a period.
 
     Examples
     --------
@@ -120,6 +135,11 @@ class QuantisationLimits:
 
 def quantisation_limits(resolution, gain, T) -> QuantisationLimits:
     """The quantisation limits of the report's loop for sensor resolution ``q`` and gain ``g``.
+
+    See Also
+    --------
+    alias_frequency : Sampling a sinusoidal disturbance.
+    period_from_rise_time : A period from the rise time.
 
     Examples
     --------

@@ -78,6 +78,10 @@ def matrix_exponential(A, t) -> sp.Matrix:
     t : Expr
         A number or a symbol (real, for the real form of complex pairs).
 
+    See Also
+    --------
+    zoh_state_space : The sampling that uses it.
+
     Examples
     --------
     >>> import sympy as sp
@@ -167,6 +171,12 @@ def zoh_state_space(A, B, T, delay_fraction=0) -> SampledStateSpace:
     Åström--Wittenmark, *Computer-Controlled Systems*, 3rd ed., §2.3;
     Ogata, *Discrete-Time Control Systems*, 2nd ed., §5-5.
 
+    See Also
+    --------
+    matrix_exponential : The exact exponential it uses.
+    pulse_transfer_from_state_space : Back to a pulse transfer function.
+    controllable_canonical_form : A realisation of a transfer function.
+
     Examples
     --------
     >>> import sympy as sp
@@ -196,6 +206,11 @@ def zoh_state_space(A, B, T, delay_fraction=0) -> SampledStateSpace:
 
 def pulse_transfer_from_state_space(sampled: SampledStateSpace, C, D, z) -> sp.Matrix | sp.Expr:
     """``C (zI - Phi)^-1 (Gamma0 + Gamma1/z) + D z^-[lam > 0]`` (a scalar for one input and output).
+
+    See Also
+    --------
+    zoh_state_space : The sampled matrices it takes.
+    zoh_discretize : The same result from the transfer function.
 
     Examples
     --------
@@ -230,6 +245,11 @@ def pulse_transfer_from_state_space(sampled: SampledStateSpace, C, D, z) -> sp.M
 
 def controllable_canonical_form(G, s) -> tuple[sp.Matrix, sp.Matrix, sp.Matrix, sp.Matrix]:
     """``(A, B, C, D)`` of a proper rational ``G(s)`` (Ogata §5-2, controllable canonical form).
+
+    See Also
+    --------
+    zoh_state_space : Its exact sampling.
+    pulse_transfer_from_state_space : Back to a pulse transfer function.
 
     Examples
     --------

@@ -201,6 +201,12 @@ def final_value(F, z, *, param=None):
     -----
     Ogata, *Discrete-Time Control Systems*, 2nd ed., §2-3 (final value theorem).
 
+    See Also
+    --------
+    steady_state_error : The error of a loop to a step, ramp or parabola.
+    response : The whole response, not only its limit.
+    is_schur_stable : The condition it checks.
+
     Examples
     --------
     >>> import sympy as sp
@@ -235,6 +241,11 @@ def system_type(L, z) -> int:
     Franklin--Powell--Workman, *Digital Control of Dynamic Systems*, 3rd
     ed.; Ogata, *Discrete-Time Control Systems*, 2nd ed., §4-4.
 
+    See Also
+    --------
+    error_constants : The error constants of the loop.
+    steady_state_error : The error it implies.
+
     Examples
     --------
     >>> import sympy as sp
@@ -261,6 +272,11 @@ def error_constants(L, z, T) -> ErrorConstants:
     -----
     Ogata, *Discrete-Time Control Systems*, 2nd ed., §4-4 (with
     ``(1 - z^-1)/T = (z - 1)/(T z)``).
+
+    See Also
+    --------
+    system_type : The number of integrators in the loop.
+    steady_state_error : The error these constants give.
 
     Examples
     --------
@@ -327,6 +343,12 @@ def steady_state_error(C, G, z, T, input: str = "step", *, param=None):
     InvalidArgumentError
         If the closed loop is unstable (for every parameter value).
 
+    See Also
+    --------
+    error_constants : Kp, Kv and Ka.
+    final_value : The theorem it applies.
+    disturbance_offset : The offset under a load torque.
+
     Examples
     --------
     >>> import sympy as sp
@@ -388,6 +410,11 @@ def disturbance_offset(C, G, z, *, disturbance_path=None, magnitude=1, param=Non
         it is ``w/g``: the disturbance enters before the integrator, so a
         type-1 loop does not reject it (an integrator in ``C`` does).
 
+    See Also
+    --------
+    steady_state_error : The error to a reference input.
+    final_value : The final-value theorem it rests on.
+
     Examples
     --------
     >>> import sympy as sp
@@ -434,6 +461,12 @@ def response(H, z, k, input="step", *, form: str = "auto"):
         ``y(k)`` for every ``k >= 0``, a ``Piecewise`` over the regimes when
         the pole structure depends on parameters (see
         :func:`~derivations.inverse_z`).
+
+    See Also
+    --------
+    step_response : The step response alone.
+    inverse_z : The inverse z-transform it uses.
+    final_value : Its limit.
 
     Examples
     --------
