@@ -192,6 +192,12 @@ def c2d(
         (0 as python-control does; Franklin--Powell--Workman place all but
         one, or all).
 
+    See Also
+    --------
+    zoh_discretize : The ZOH pulse transfer function of a plant.
+    lead_lag : A lead or lag compensator mapped to z.
+    discrete_pid : PID in its discrete forms.
+
     Notes
     -----
     Matched: every pole and zero ``p`` goes to ``e^{pT}``; the gain makes
@@ -200,12 +206,6 @@ def c2d(
     the origin (the DC gain when ``k = 0``; python-control returns nan when
     ``k > 0``).  FOH is the triangle hold ``(z - 1)/T`` times the ZOH of
     ``C(s)/s`` (Franklin--Powell--Workman §6.3.2).
-
-    See Also
-    --------
-    zoh_discretize : The ZOH pulse transfer function of a plant.
-    lead_lag : A lead or lag compensator mapped to z.
-    discrete_pid : PID in its discrete forms.
 
     Examples
     --------
@@ -311,16 +311,16 @@ def deadbeat(G, z, input: str = "step", *, ripple_free: bool = True) -> Deadbeat
     unit circle.  Both cancel the plant's poles: they must lie inside the
     unit circle or at ``z = 1``.
 
-    Notes
-    -----
-    Ogata, *Discrete-Time Control Systems*, 2nd ed., §4-6 (deadbeat response;
-    ripple-free design); Åström--Wittenmark §5.4.
-
     See Also
     --------
     place_gains : Gains for given closed-loop poles.
     closed_loop : The loop it designs.
     step_response : Its exact response.
+
+    Notes
+    -----
+    Ogata, *Discrete-Time Control Systems*, 2nd ed., §4-6 (deadbeat response;
+    ripple-free design); Åström--Wittenmark §5.4.
 
     Examples
     --------

@@ -10,7 +10,7 @@ so with gain ``g`` and ``x = g T`` the characteristic polynomial is
 ``z^2 + ((1 - lam) x - 1) z + lam x``.  Jury's conditions (Ogata,
 *Discrete-Time Control Systems*, 2nd ed., §4-3) for a quadratic
 ``z^2 + a_1 z + a_0`` are ``|a_0| < 1``, ``P(1) > 0``, ``P(-1) > 0``:
-``lam x < 1``, ``x > 0`` and ``(1 - 2 lam) x < 2``.  Hence
+``lam x < 1``, ``x > 0`` and ``(1 - 2 lam) x < 2``.  Hence::
 
     0 < g T < 2 / (1 - 2 lam)   for 0 <= lam <= 1/4  (a real root leaves at z = -1),
     0 < g T < 1 / lam           for 1/4 <= lam < 1    (a complex pair leaves, |z|^2 = lam x).

@@ -141,6 +141,10 @@ def frequency_response(L, z, T, omega=None) -> sp.Expr:
     margins : Gain, phase and delay margins from it.
     root_locus_features : The same loop's root locus.
 
+    Notes
+    -----
+    Franklin, Powell & Workman, *Digital Control of Dynamic Systems*, ch. 7.
+
     Examples
     --------
     >>> import sympy as sp
@@ -151,10 +155,6 @@ def frequency_response(L, z, T, omega=None) -> sp.Expr:
     T*g*exp(-I*T*omega)/(exp(I*T*omega) - 1)
     >>> sp.simplify(sp.expand_complex(H.subs(w, sp.pi/(3*T))))   # at the phase crossover
     -T*g
-
-    Notes
-    -----
-    Franklin, Powell & Workman, *Digital Control of Dynamic Systems*, ch. 7.
     """
     z = _checks.as_symbol(z, "z")
     T = _checks.check_period(_checks.exact(T, "T"))
@@ -479,6 +479,12 @@ def margins(L, z, T) -> Margins:
         crossover is a root of a polynomial of degree > 1 in ``cos(omega T)``
         (substitute numbers); a crossover that cannot be certified.
 
+    See Also
+    --------
+    frequency_response : The loop on the unit circle.
+    stable_interval : The stable gains; the gain margin is its bound over the gain.
+    root_locus_features : Where the locus crosses the circle.
+
     Notes
     -----
     Conventions (those of python-control's ``margin``/``stability_margins``):
@@ -508,12 +514,6 @@ def margins(L, z, T) -> Margins:
     Franklin, Powell & Workman, *Digital Control of Dynamic Systems*, ch. 7
     (gain and phase margins in z); Ogata, *Discrete-Time Control Systems*,
     2nd ed., ch. 4.
-
-    See Also
-    --------
-    frequency_response : The loop on the unit circle.
-    stable_interval : The stable gains; the gain margin is its bound over the gain.
-    root_locus_features : Where the locus crosses the circle.
 
     Examples
     --------

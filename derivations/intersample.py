@@ -141,7 +141,7 @@ def intersample_response(G, s, C, z, T, k, theta, *, delay: int = 0, r=1, form: 
         Computation delay ``d`` in samples: ``u(k)`` is applied at ``(k+d)T``.
     r : Expr
         The reference step's height.
-    form
+    form : {"auto", "radicals", "roots"}
         As for :func:`~derivations.inverse_z`.
 
     Returns

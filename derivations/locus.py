@@ -200,16 +200,16 @@ def root_locus_features(L, z) -> LocusFeatures:
     NotExactError
         Symbols other than a positive factor; roots that cannot be certified.
 
+    See Also
+    --------
+    margins : The margins of the same loop.
+    stable_interval : The stable gains.
+
     Notes
     -----
     Ogata, *Discrete-Time Control Systems*, 2nd ed., ch. 4 (root-locus rules in
     z, which are those of the s-plane; the stability boundary is the unit circle);
     Franklin, Powell & Workman, *Digital Control of Dynamic Systems*, ch. 7.
-
-    See Also
-    --------
-    margins : The margins of the same loop.
-    stable_interval : The stable gains.
 
     Examples
     --------

@@ -105,17 +105,17 @@ def stable_region(P, z, parameters, theta=None) -> StableRegion:
     theta : Symbol, optional
         The frequency of the complex boundary (a fresh real symbol if omitted).
 
-    Notes
-    -----
-    Ogata, *Discrete-Time Control Systems*, 2nd ed., §4-3 (Jury);
-    D-decomposition: Åström--Wittenmark, *Computer-Controlled Systems*,
-    3rd ed., §3.3.
-
     See Also
     --------
     stable_interval : One parameter instead of two.
     jury_conditions : The conditions it simplifies.
     report_pi_polynomial : The report's loop under PI control.
+
+    Notes
+    -----
+    Ogata, *Discrete-Time Control Systems*, 2nd ed., §4-3 (Jury);
+    D-decomposition: Åström--Wittenmark, *Computer-Controlled Systems*,
+    3rd ed., §3.3.
 
     Examples
     --------

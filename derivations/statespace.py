@@ -166,16 +166,16 @@ def zoh_state_space(A, B, T, delay_fraction=0) -> SampledStateSpace:
         ``lam`` in ``[0, 1)``: the input arrives ``lam T`` after the sample
         (a number, or a symbol whose range the caller states).
 
-    Notes
-    -----
-    Åström--Wittenmark, *Computer-Controlled Systems*, 3rd ed., §2.3;
-    Ogata, *Discrete-Time Control Systems*, 2nd ed., §5-5.
-
     See Also
     --------
     matrix_exponential : The exact exponential it uses.
     pulse_transfer_from_state_space : Back to a pulse transfer function.
     controllable_canonical_form : A realisation of a transfer function.
+
+    Notes
+    -----
+    Åström--Wittenmark, *Computer-Controlled Systems*, 3rd ed., §2.3;
+    Ogata, *Discrete-Time Control Systems*, 2nd ed., §5-5.
 
     Examples
     --------

@@ -197,15 +197,15 @@ def final_value(F, z, *, param=None):
     NotExactError
         If the condition cannot be decided exactly.
 
-    Notes
-    -----
-    Ogata, *Discrete-Time Control Systems*, 2nd ed., §2-3 (final value theorem).
-
     See Also
     --------
     steady_state_error : The error of a loop to a step, ramp or parabola.
     response : The whole response, not only its limit.
     is_schur_stable : The condition it checks.
+
+    Notes
+    -----
+    Ogata, *Discrete-Time Control Systems*, 2nd ed., §2-3 (final value theorem).
 
     Examples
     --------
@@ -236,15 +236,15 @@ def system_type(L, z) -> int:
     Poles are counted after cancellation (a zero at ``z = 1`` cancels a
     pole), for generic values of the parameters.
 
-    Notes
-    -----
-    Franklin--Powell--Workman, *Digital Control of Dynamic Systems*, 3rd
-    ed.; Ogata, *Discrete-Time Control Systems*, 2nd ed., §4-4.
-
     See Also
     --------
     error_constants : The error constants of the loop.
     steady_state_error : The error it implies.
+
+    Notes
+    -----
+    Franklin--Powell--Workman, *Digital Control of Dynamic Systems*, 3rd
+    ed.; Ogata, *Discrete-Time Control Systems*, 2nd ed., §4-4.
 
     Examples
     --------
@@ -268,15 +268,15 @@ def error_constants(L, z, T) -> ErrorConstants:
     ``Ka = lim (z - 1)^2 L(z) / (T z)^2`` (``sympy.oo`` when infinite:
     ``Kp`` for a loop of type >= 1, ``Kv`` for type >= 2, ``Ka`` for type >= 3).
 
-    Notes
-    -----
-    Ogata, *Discrete-Time Control Systems*, 2nd ed., §4-4 (with
-    ``(1 - z^-1)/T = (z - 1)/(T z)``).
-
     See Also
     --------
     system_type : The number of integrators in the loop.
     steady_state_error : The error these constants give.
+
+    Notes
+    -----
+    Ogata, *Discrete-Time Control Systems*, 2nd ed., §4-4 (with
+    ``(1 - z^-1)/T = (z - 1)/(T z)``).
 
     Examples
     --------
