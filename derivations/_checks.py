@@ -654,10 +654,10 @@ def _from_sympy_control(value, var: sp.Symbol, name: str) -> tuple[sp.Expr, sp.E
     """``(num, den)`` expressions of a SISO ``sympy.physics.control`` transfer function."""
     from sympy.physics.control import lti as spc  # noqa: PLC0415  (only when one is passed)
 
-    if isinstance(value, spc.SISOLinearTimeInvariant) and not isinstance(
-        value, spc.TransferFunction
-    ):
-        value = value.doit()  # Series, Parallel, Feedback -> TransferFunction
+    # Series, Parallel, Feedback -> TransferFunction (in sympy 1.13 Feedback is a
+    # subclass of TransferFunction, so the exact class is what counts)
+    if isinstance(value, spc.SISOLinearTimeInvariant) and type(value) is not spc.TransferFunction:
+        value = value.doit()
     if not isinstance(value, spc.TransferFunction):
         raise InvalidTypeError(
             f"{name} is a sympy.physics.control {type(value).__name__}; give a SISO "
