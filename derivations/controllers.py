@@ -236,6 +236,14 @@ def c2d(
             w = _checks.exact(prewarp_frequency, "prewarp_frequency")
             if w.is_number and not w.is_positive:
                 raise InvalidArgumentError(f"prewarp_frequency must be positive, got {w}")
+            nyquist = sp.pi / T
+            beyond = sp.simplify(w - nyquist)
+            if beyond.is_nonnegative or (w.is_number and T.is_number and not (w < nyquist)):
+                raise InvalidArgumentError(
+                    f"prewarp_frequency = {w} rad/s is not below the Nyquist frequency "
+                    f"pi/T = {nyquist} rad/s: tan(w T/2) is infinite there and changes sign "
+                    "beyond it, so the prewarped map would be wrong"
+                )
             scale = w / sp.tan(w * T / 2)
         return _tidy(C.subs(s, scale * (z - 1) / (z + 1)), z)
     if method in ("backward", "forward"):

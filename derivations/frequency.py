@@ -309,7 +309,7 @@ def sign_of(expr) -> int | None:
     below 10^-40 is 0: rounding moves an exact pole at ``z = 1`` off the
     circle by 10^-70, and the comparison of two roundings checks the rest.
     """
-    expr = sp.sympify(expr)
+    expr = _checks.basic(expr)
     if expr.has(sp.Float):
         value = sp.N(expr, 60).as_real_imag()[0]
         if abs(value) < _ROUNDED_ZERO:
@@ -590,7 +590,7 @@ def agree(a, b) -> bool:
         )
     if a is None or b is None:
         return a is b
-    a, b = sp.sympify(a), sp.sympify(b)
+    a, b = _checks.basic(a), _checks.basic(b)
     if a.free_symbols or b.free_symbols:
         probe = {s: sp.Rational(1, 3) for s in a.free_symbols | b.free_symbols}
         a, b = a.subs(probe), b.subs(probe)

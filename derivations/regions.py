@@ -128,8 +128,11 @@ def stable_region(P, z, parameters, theta=None) -> StableRegion:
     (-2*cos(theta), 1)
     """
     z = _checks.as_symbol(z, "z")
-    if len(parameters) != 2:
-        raise InvalidArgumentError(f"parameters must be two symbols, got {parameters!r}")
+    if not isinstance(parameters, (tuple, list)) or len(parameters) != 2:
+        raise InvalidArgumentError(
+            f"parameters must be a pair of symbols (p, q), got {type(parameters).__name__}: "
+            f"{_checks.shorten(repr(parameters))}"
+        )
     p, q = (_checks.as_symbol(v, "parameters") for v in parameters)
     P = sp.expand(_checks.exact(P, "P"))
     poly = _checks.as_polynomial(P, z, "P")

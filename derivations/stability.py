@@ -17,6 +17,7 @@ formula ``Delta_{n-1} = (-1)^{n(n-1)/2} a_0^{n-1} prod_{i<j} (w_i + w_j)``).
 
 from __future__ import annotations
 
+import math
 import numbers
 from fractions import Fraction
 
@@ -34,13 +35,15 @@ from ._constants import (
 )
 from ._symbolic_stability import symbolic_stable_set
 from .bilinear import bilinear
-from .errors import InvalidArgumentError, InvalidTypeError
+from .errors import InvalidArgumentError, InvalidTypeError, NotExactError
 from .jury import next_jury_row
 from .routh import hurwitz_matrix
 
 __all__ = ["stable_interval", "is_schur_stable"]
 
 _DIGITS = 50
+#: the largest degree in z for which stable_interval computes the exact stable set
+MAX_DEGREE = 20
 
 
 def _jury_fraction(coeffs: list[Fraction]) -> bool:
@@ -58,9 +61,15 @@ def _jury_fraction(coeffs: list[Fraction]) -> bool:
     pm1 = sum(c * (-1) ** (n - i) for i, c in enumerate(coeffs))
     if not (abs(coeffs[-1]) < coeffs[0] and p1 > 0 and (-1) ** n * pm1 > 0):
         return False
-    row = coeffs
+    # integers, each row divided by its content: the entries of a Jury row are
+    # determinants whose size doubles row by row (z^25 + 1/2 took minutes)
+    scale = math.lcm(*(c.denominator for c in coeffs))
+    row = [int(c * scale) for c in coeffs]
     while len(row) > 3:
         row = next_jury_row(row)
+        content = math.gcd(*row)
+        if content > 1:
+            row = [c // content for c in row]
         if not abs(row[-1]) > abs(row[0]):
             return False
     return True
@@ -486,7 +495,13 @@ def stable_interval(poly, z, param):
         return sp.Piecewise(*((stable_interval(p, z, param), cond) for p, cond in poly.args))
     P = _checks.exact(poly, "poly")
     P = sp.expand(P)  # not Poly: it rewrites exp(-1/10) as exp(1/10)^-1 (more generators)
-    _checks.check_polynomial(P, z, "poly", expanded=True)  # validates only
+    degree = _checks.check_polynomial(P, z, "poly", expanded=True)
+    if degree > MAX_DEGREE:
+        raise NotExactError(
+            f"poly has degree {degree} in {z}: the exact stable set is computed up to degree "
+            f"{MAX_DEGREE} (beyond it the boundary polynomials take minutes); decide given "
+            "values with is_schur_stable, which takes any degree, or sweep numerically"
+        )
     if P.has(sp.I):
         raise InvalidArgumentError(
             f"poly = {P} has complex coefficients; stable_interval needs real ones "

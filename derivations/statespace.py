@@ -42,13 +42,28 @@ __all__ = [
 
 
 def _as_matrix(M, name: str) -> sp.Matrix:
-    if isinstance(M, str):
-        raise InvalidTypeError(f"{name} must be a matrix, not the string {M!r}")
-    try:
-        M = sp.Matrix(M)
-    except (TypeError, ValueError, sp.SympifyError) as exc:
-        raise InvalidTypeError(f"{name} must be a matrix of numbers or SymPy expressions") from exc
-    return M.applyfunc(lambda e: _checks.exact(e, name))
+    """A matrix of exact entries, each through the one door (strings refused, never parsed)."""
+    if isinstance(M, sp.MatrixBase):
+        rows = M.tolist()
+    else:
+        if hasattr(M, "tolist") and not isinstance(M, (str, bytes)):
+            M = M.tolist()  # a numpy array (dtype=object included)
+        if isinstance(M, (str, bytes)) or not isinstance(M, (list, tuple)):
+            raise InvalidTypeError(
+                f"{name} must be a matrix (a sympy Matrix or a list of rows), got "
+                f"{type(M).__name__}"
+            )
+        rows = [list(r) if isinstance(r, (list, tuple)) else [r] for r in M]
+        if any(isinstance(r, (str, bytes)) for r in M):
+            raise InvalidTypeError(f"{name} holds a string; strings are never evaluated")
+    if not rows or not rows[0]:
+        raise InvalidArgumentError(f"{name} is empty: a state-space model needs at least one state")
+    if any(len(r) != len(rows[0]) for r in rows):
+        raise InvalidArgumentError(f"{name}: the rows have different lengths")
+    checked = [
+        [_checks.exact(e, f"{name}[{i}][{j}]") for j, e in enumerate(r)] for i, r in enumerate(rows)
+    ]
+    return sp.Matrix(checked)
 
 
 def _exp_real_form(mu: sp.Expr, t: sp.Expr) -> sp.Expr:

@@ -36,7 +36,8 @@
 --   other target (javascript:, file:, data:, a relative file) becomes the
 --   link's plain text, so the PDF has no link annotation a viewer could act on.
 -- * A word of 60 characters or more gets a break opportunity every 10
---   characters (a zero-width space; Typst cannot break inside a word).
+--   characters (a zero-width space; Typst cannot break inside a word);
+--   Japanese text, which breaks between any two characters, gets none.
 
 local function strip_latex_output(text)
   local body = text:gsub("^%s*%$+", ""):gsub("%$+%s*$", "")
@@ -326,13 +327,24 @@ local function Str(str)
   if not n or n < LONG_WORD or (text:match("^%a[%w+.-]*://") and n <= LONG_URL) then
     return nil
   end
+  -- Japanese (any CJK character) breaks between characters by itself: no
+  -- zero-width space there, which would sit inside words of the PDF's text
+  local cjk = false
+  for _, c in utf8.codes(text) do
+    if c >= 0x2E80 then
+      cjk = true
+      break
+    end
+  end
   -- separate Str elements: pandoc's Typst writer is quadratic in the length of one Str
   local out, chunk, count = {}, {}, 0
   for _, c in utf8.codes(text) do
     chunk[#chunk + 1] = utf8.char(c)
     count = count + 1
     if count % BREAK_EVERY == 0 and count < n then
-      chunk[#chunk + 1] = BREAK
+      if not cjk then
+        chunk[#chunk + 1] = BREAK
+      end
       out[#out + 1] = pandoc.Str(table.concat(chunk))
       chunk = {}
     end

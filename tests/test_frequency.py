@@ -29,7 +29,7 @@ from derivations import (
     stable_interval,
     zoh_discretize,
 )
-from derivations.delay import gain_bound_closed_form
+from derivations.servo_loop.delay import gain_bound_closed_form
 
 omega = sp.Symbol("omega", positive=True)
 

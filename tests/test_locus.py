@@ -19,8 +19,8 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 from derivations import LocusFeatures, NotExactError, root_locus_features, zoh_discretize
-from derivations.delay import gain_bound_closed_form
 from derivations.presentation.locus_figure import BRANCH_GID, locus_figure, locus_points
+from derivations.servo_loop.delay import gain_bound_closed_form
 
 
 def polys(L):

@@ -28,6 +28,7 @@ derivations.i18n.po_syntax.CatalogSyntaxError: x.po:1: unterminated string
 from __future__ import annotations
 
 import re
+import stat
 from pathlib import Path
 
 from ..errors import ServoZError
@@ -150,7 +151,10 @@ def check_po_file(path: Path | str) -> None:
     cannot be read raises ``OSError`` as usual.
     """
     path = Path(path)
-    size = path.stat().st_size
+    info = path.stat()  # stat never opens the file: a FIFO or a device is refused unread
+    if not stat.S_ISREG(info.st_mode):
+        raise CatalogSyntaxError(f"{path}: not a regular file (a folder, device, pipe or socket)")
+    size = info.st_size
     if size > MAX_PO_BYTES:
         raise CatalogSyntaxError(
             f"{path}: {size / 2**20:.0f} MB, more than the {MAX_PO_BYTES // 2**20} MB a catalog may have"

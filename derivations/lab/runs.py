@@ -249,6 +249,11 @@ def load_run(path, metadata: dict | None = None, *, names: dict | None = None) -
         path = os.fsdecode(path)
     if not isinstance(path, (str, os.PathLike)):
         raise InvalidTypeError(f"load_run: path must be a file path (str or Path), got {path!r}")
+    if names is not None and not isinstance(names, dict):
+        raise InvalidTypeError(
+            f"load_run: names must be a dict from metadata keys to how messages call them, "
+            f"got {type(names).__name__}"
+        )
     if metadata is not None and not isinstance(metadata, dict):
         raise InvalidTypeError(
             f"load_run: metadata must be a dict such as {{'gain': 1.0, 'period': 0.1, "
@@ -258,6 +263,10 @@ def load_run(path, metadata: dict | None = None, *, names: dict | None = None) -
     if not path.is_file():
         if path.is_dir():
             raise RunFormatError(f"{path}: is a folder, not a run file (give the .csv file)")
+        if path.exists():
+            raise RunFormatError(
+                f"{path}: not a regular file (a device, pipe or socket); give the .csv file"
+            )
         raise FileNotFoundError(f"{path}: no such run file")
     meta = _read_metadata(path, metadata, names or {})
     table = _read_table(path)
@@ -317,6 +326,38 @@ def _read_bytes(path: Path, limit: int, what: str) -> bytes:
         raise RunFormatError(f"{path}: cannot read: {exc.strerror or exc}") from None
 
 
+#: Every metadata key the loader reads (others are kept for people, e.g. notes).
+KNOWN_METADATA = (*REQUIRED_METADATA, "log_interval", "units", "table", "description")
+
+
+class _DuplicateKey(ValueError):
+    def __init__(self, key: str):
+        super().__init__(key)
+        self.key = key
+
+
+def _no_duplicate_keys(pairs: list) -> dict:
+    out: dict = {}
+    for key, value in pairs:
+        if key in out:
+            raise _DuplicateKey(key)
+        out[key] = value
+    return out
+
+
+def _check_typos(where: str, meta: dict) -> None:
+    """Refuse a key that is not read but is a near miss of one that is (``gian`` for ``gain``)."""
+    for key in meta:
+        if key in KNOWN_METADATA or not isinstance(key, str) or len(key) > 60:
+            continue
+        close = difflib.get_close_matches(key, KNOWN_METADATA, n=1, cutoff=0.75)
+        if close:
+            raise RunFormatError(
+                f"{where}: metadata {_shown_value(key)} is not a key the loader reads; "
+                f"a typo of {close[0]!r}? (it would be ignored)"
+            )
+
+
 def _read_metadata(path: Path, given: dict | None, names: dict) -> dict:
     sidecar = path.with_suffix(".json")
     meta: dict = {}
@@ -324,7 +365,12 @@ def _read_metadata(path: Path, given: dict | None, names: dict) -> dict:
     if sidecar.is_file():
         text, _ = _decoded(sidecar, _read_bytes(sidecar, MAX_SIDECAR_BYTES, "a sidecar"))
         try:
-            meta = json.loads(text)
+            meta = json.loads(text, object_pairs_hook=_no_duplicate_keys)
+        except _DuplicateKey as exc:
+            raise RunFormatError(
+                f"{sidecar}: metadata {_shown_value(exc.key)} is given twice; keep one "
+                "(JSON would silently keep the last)"
+            ) from None
         except json.JSONDecodeError as exc:
             raise RunFormatError(f"{sidecar}:{exc.lineno}: not valid JSON ({exc.msg})") from None
         except (ValueError, RecursionError) as exc:
@@ -344,6 +390,7 @@ def _read_metadata(path: Path, given: dict | None, names: dict) -> dict:
         meta[key] = value
         origin[key] = f"{path}: {names.get(key, f'metadata[{key!r}]')}"
     where = str(sidecar) if sidecar.is_file() else f"{path} (metadata given)"
+    _check_typos(where, meta)
     missing = [k for k in REQUIRED_METADATA if k not in meta]
     if missing:
         flags = ", ".join(CLI_FLAGS[k] for k in missing)

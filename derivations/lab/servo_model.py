@@ -259,6 +259,12 @@ def simulate(
 
 def simulate_run(model: ServoModel, run) -> SimulatedRun:
     """Simulate the conditions of a measured :class:`~derivations.lab.runs.Run`."""
+    if not isinstance(model, ServoModel):
+        raise InvalidTypeError(f"model must be a ServoModel, got {type(model).__name__}")
+    if not all(hasattr(run, a) for a in ("time", "period", "gain", "reference", "name")):
+        raise InvalidTypeError(
+            f"run must be a Run (from load_run or bundled_runs), got {type(run).__name__}"
+        )
     duration = float(run.time[-1] - run.time[0])
     steps = duration / run.period + 1
     if steps > MAX_SIMULATION_STEPS:

@@ -29,7 +29,7 @@ Examples
 
 from __future__ import annotations
 
-from ..errors import InvalidArgumentError
+from ..errors import InvalidArgumentError, InvalidTypeError
 from ..metrics import format_time, step_metrics
 from .runs import reported_table8
 from .servo_model import simulate_run
@@ -107,6 +107,14 @@ def recompute_table8(runs, model=None, band: float = BAND) -> list[dict]:
     """
     reported = {row["table"]: row for row in reported_table8()["rows"]}
     rows = []
+    if isinstance(runs, (str, bytes)) or not hasattr(runs, "__iter__"):
+        raise InvalidTypeError(
+            f"runs must be a list of Run (e.g. bundled_runs()), got {type(runs).__name__}"
+        )
+    runs = list(runs)
+    bad = [type(r).__name__ for r in runs if not hasattr(r, "time") or not hasattr(r, "table")]
+    if bad:
+        raise InvalidTypeError(f"runs must hold Run objects, got {', '.join(sorted(set(bad)))}")
     for run in runs:
         rep = reported.get(run.table)
         if rep is None:
