@@ -130,7 +130,7 @@ def stable_region(P, z, parameters, theta=None) -> StableRegion:
     z = _checks.as_symbol(z, "z")
     if not isinstance(parameters, (tuple, list)) or len(parameters) != 2:
         raise InvalidArgumentError(
-            f"parameters must be a pair of symbols (p, q), got {type(parameters).__name__}: "
+            f"parameters must be two symbols (p, q), got {type(parameters).__name__}: "
             f"{_checks.shorten(repr(parameters))}"
         )
     p, q = (_checks.as_symbol(v, "parameters") for v in parameters)

@@ -353,8 +353,8 @@ def _check_typos(where: str, meta: dict) -> None:
         close = difflib.get_close_matches(key, KNOWN_METADATA, n=1, cutoff=0.75)
         if close:
             raise RunFormatError(
-                f"{where}: metadata {_shown_value(key)} is not a key the loader reads; "
-                f"a typo of {close[0]!r}? (it would be ignored)"
+                f"{where}: metadata {_shown_value(key)} is not a key the loader reads "
+                f"(it would be ignored); a typo of {close[0]!r}?"
             )
 
 
@@ -390,7 +390,6 @@ def _read_metadata(path: Path, given: dict | None, names: dict) -> dict:
         meta[key] = value
         origin[key] = f"{path}: {names.get(key, f'metadata[{key!r}]')}"
     where = str(sidecar) if sidecar.is_file() else f"{path} (metadata given)"
-    _check_typos(where, meta)
     missing = [k for k in REQUIRED_METADATA if k not in meta]
     if missing:
         flags = ", ".join(CLI_FLAGS[k] for k in missing)
@@ -406,6 +405,7 @@ def _read_metadata(path: Path, given: dict | None, names: dict) -> dict:
             f"{where}: missing metadata: {', '.join(missing)} "
             f"(give them in {sidecar.name} or as {flags}){hint}"
         )
+    _check_typos(where, meta)
     explicit_log = "log_interval" in meta
     if not explicit_log:
         meta["log_interval"] = meta["period"]
