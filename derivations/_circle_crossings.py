@@ -34,7 +34,7 @@ import sympy as sp
 from ._constants import _interval, _Unsupported, interval_precision
 from .errors import NotExactError
 
-__all__ = ["Split", "crossings", "schur_at", "split"]
+__all__ = ["Split", "crossings", "interval_jury", "schur_at", "split"]
 
 #: the certified route is taken from this degree in z on (below it the exact route is fast)
 MIN_DEGREE = 5
@@ -149,22 +149,31 @@ def schur_at(split: Split, value) -> bool | None:
                 coeffs = coeffs[1:]
             if not coeffs or (coeffs[0].a <= 0 <= coeffs[0].b):
                 return None  # the leading coefficient may vanish: leave it to the exact test
-            if coeffs[0].b < 0:
-                coeffs = [-c for c in coeffs]
-            decided = True
-            while len(coeffs) > 1:
-                margin = coeffs[0] * coeffs[0] - coeffs[-1] * coeffs[-1]
-                if margin.b < 0:
-                    return False
-                if not margin.a > 0:
-                    decided = False
-                    break
-                lead, last = coeffs[0], coeffs[-1]
-                coeffs = [lead * p - last * q for p, q in zip(coeffs, reversed(coeffs))][:-1]
-            if decided:
-                return True
+            decided = interval_jury(coeffs)
+            if decided is not None:
+                return decided
         bits *= 2
     return None
+
+
+def interval_jury(coeffs: list) -> bool | None:
+    """The Jury (Schur--Cohn) reduction on interval coefficients (highest power first).
+
+    True when every margin ``a_n^2 - a_0^2`` is proved positive, False when
+    one is proved negative, None when an enclosure holds zero (more bits
+    may decide it).
+    """
+    if coeffs[0].b < 0:
+        coeffs = [-c for c in coeffs]
+    while len(coeffs) > 1:
+        margin = coeffs[0] * coeffs[0] - coeffs[-1] * coeffs[-1]
+        if margin.b < 0:
+            return False
+        if not margin.a > 0:
+            return None
+        lead, last = coeffs[0], coeffs[-1]
+        coeffs = [lead * p - last * q for p, q in zip(coeffs, reversed(coeffs))][:-1]
+    return True
 
 
 def _chebyshev_u(m: int) -> list[int]:

@@ -133,20 +133,9 @@ def _interval_schur(coeffs: list[sp.Expr]) -> bool | None:
                 a = [_interval(c, iv) for c in coeffs]
             except _Unsupported:
                 return None
-            if a[0].b < 0:
-                a = [-c for c in a]
-            decided = True
-            while len(a) > 1:
-                margin = a[0] * a[0] - a[-1] * a[-1]
-                if margin.b < 0:
-                    return False
-                if not margin.a > 0:
-                    decided = False
-                    break
-                lead, last = a[0], a[-1]
-                a = [lead * x - last * y for x, y in zip(a, reversed(a))][:-1]
-        if decided:
-            return True
+            decided = _circle_crossings.interval_jury(a)
+            if decided is not None:
+                return decided
         bits *= 2
     return None
 
