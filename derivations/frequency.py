@@ -339,8 +339,14 @@ def _value(expr) -> sp.Expr:
     """A constant result: algebraic ones tidied, others (floats, ``exp(-1/2)``) 40-digit floats.
 
     Exact forms in transcendental constants run to pages (and ``radsimp``
-    on them to minutes), so those are returned as certified numbers.
+    on them to minutes), so those are returned as certified numbers.  A
+    ``Piecewise`` is tidied branch by branch (sympy 1.13's ``radsimp`` does not
+    take its conditions).
     """
+    if expr.has(sp.Piecewise):
+        expr = sp.piecewise_fold(expr)  # a Piecewise times 1/T: one Piecewise
+        if isinstance(expr, sp.Piecewise):
+            return sp.Piecewise(*((_value(e), c) for e, c in expr.args))
     if expr.has(sp.Float) or not _algebraic(expr):
         free = expr.free_symbols
         if free:  # a numeric factor times a symbolic gain: round the numbers only
