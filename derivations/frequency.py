@@ -392,11 +392,16 @@ def _split_gain(L, z):
     return c, L0
 
 
-def _phase_crossings(loop: _OnCircle):
-    """``(x, A(x), E(x))`` of every phase crossover of ``L0`` with theta in [0, pi]."""
-    if sp.expand(loop.B) == 0:  # L real on the whole circle: python-control finds no crossing
-        return []
-    out: list = []
+def real_axis_points(loop: _OnCircle):
+    """``(x, E(x))`` for each distinct ``x = cos(theta)`` in [-1, 1] where ``Im L`` vanishes.
+
+    The real roots of ``B`` and the ends ``x = +-1``, each once, skipping
+    those where ``E = |D|^2`` (or ``|N|^2``) is not positive (a pole on the
+    circle).  Nothing when ``B`` vanishes identically (``L`` real on the whole
+    circle: python-control finds no crossing there either).
+    """
+    if sp.expand(loop.B) == 0:
+        return
     seen: list = []
     for x in _real_roots(loop.B) + [sp.Integer(1), sp.Integer(-1)]:
         if not _within(x, False, False):
@@ -406,8 +411,14 @@ def _phase_crossings(loop: _OnCircle):
             continue
         seen.append(key)
         e = loop.at("E", x)
-        if sign_of(e) != 1:  # a pole of L on the circle
-            continue
+        if sign_of(e) == 1:
+            yield x, e
+
+
+def _phase_crossings(loop: _OnCircle):
+    """``(x, A(x), E(x))`` of every phase crossover of ``L0`` with theta in [0, pi]."""
+    out: list = []
+    for x, e in real_axis_points(loop):
         a = loop.at("A", x)
         if sign_of(a) == -1:
             out.append((x, a, e))

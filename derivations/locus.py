@@ -49,8 +49,8 @@ from .frequency import (
     _split_gain,
     _tidy,
     _value,
-    _within,
     agree,
+    real_axis_points,
     sign_of,
     twice_rounded,
 )
@@ -250,29 +250,18 @@ def _features(c, N: sp.Poly, D: sp.Poly, z) -> LocusFeatures:
     # unit-circle crossings: Im D conj N = 0 with K = -D/N > 0
     loop = _cos_polynomials(D, N)
     crossings = []
-    if sp.expand(loop.B) != 0:
-        seen: list = []
-        for x in _real_roots(loop.B) + [sp.Integer(1), sp.Integer(-1)]:
-            if not _within(x, False, False):
-                continue
-            key = _numeric(x)
-            if any(abs(key - k) < sp.Float(10) ** -35 for k in seen):
-                continue
-            seen.append(key)
-            e = loop.at("E", x)  # |N|^2
-            if sign_of(e) != 1:
-                continue
-            gain = -loop.at("A", x) / e
-            gain = (
-                _float_value(gain)
-                if gain.has(sp.Float)
-                else _tidy(sp.expand(gain))
-                if _algebraic(gain)
-                else _value(gain)
-            )
-            if sign_of(gain) == 1:
-                theta = sp.acos(x) if not x.has(sp.Float) else _float_value(sp.acos(x))
-                crossings.append((theta, gain / c))
+    for x, e in real_axis_points(loop):  # e = |N|^2
+        gain = -loop.at("A", x) / e
+        gain = (
+            _float_value(gain)
+            if gain.has(sp.Float)
+            else _tidy(sp.expand(gain))
+            if _algebraic(gain)
+            else _value(gain)
+        )
+        if sign_of(gain) == 1:
+            theta = sp.acos(x) if not x.has(sp.Float) else _float_value(sp.acos(x))
+            crossings.append((theta, gain / c))
     crossings.sort(key=lambda item: _numeric(item[1].subs({s: 1 for s in c.free_symbols})))
     # asymptotes and centroid from the coefficients
     n, m = D.degree(), N.degree()
