@@ -45,6 +45,6 @@ def test_terms_are_unique_and_complete():
 
 
 def test_the_glossary_notebook_shows_the_table():
-    nb = json.loads((NOTEBOOKS / "09_glossary.ipynb").read_text(encoding="utf-8"))
+    nb = json.loads((NOTEBOOKS / "13_glossary.ipynb").read_text(encoding="utf-8"))
     shown = "".join(nb["cells"][1]["outputs"][0]["data"]["text/markdown"])
     assert shown == glossary_markdown()

@@ -1,7 +1,7 @@
 """The glossary (用語集): the course's Japanese terms, their English names and symbols.
 
 One entry per term, in the order a student meets them.  The glossary
-notebook (``notebooks/09_glossary.ipynb``) typesets it as the handout's
+notebook (``notebooks/13_glossary.ipynb``) typesets it as the handout's
 appendix; the Japanese edition follows these terms (one form each), and a
 test checks that every term is used in the notebook named as its place of
 definition.

@@ -26,8 +26,8 @@ NOTEBOOKS = [
     "05_errata",
     "06_explorer",
     "07_other_plants",
-    "08_exercises",
-    "09_glossary",
+    "12_exercises",
+    "13_glossary",
 ]
 
 
@@ -124,13 +124,13 @@ def test_the_student_edition_has_no_code(handouts):
 def test_exercises_without_and_solutions_with_answers(handouts):
     exercises = text_of(handouts / "servo-z_exercises.pdf")
     solutions = text_of(handouts / "servo-z_solutions.pdf")
-    assert exercises == text_of(handouts / "08_exercises.pdf")
-    assert len(re.findall(r"Exercise 8\.\d+", exercises)) >= 12
+    assert exercises == text_of(handouts / "12_exercises.pdf")
+    assert len(re.findall(r"Exercise 12\.\d+", exercises)) >= 12
     assert "Solution 8." not in exercises and "Solution 8." not in text_of(
         handouts / "servo-z_handouts.pdf"
     )
-    assert len(re.findall(r"Solution 8\.\d+", solutions)) == len(
-        re.findall(r"Exercise 8\.\d+", exercises)
+    assert len(re.findall(r"Solution 12\.\d+", solutions)) == len(
+        re.findall(r"Exercise 12\.\d+", exercises)
     )
     assert "identify(" not in solutions  # the answers' code is hidden, their results shown
     words = " ".join(solutions.split())  # a phrase may be broken across lines
@@ -154,7 +154,7 @@ def test_hidden_code_is_hidden_and_other_code_shown(handouts):
 
 def test_inline_code_stays_inline(handouts):
     # the student edition keeps inline code only where the reader types it
-    text = " ".join(text_of(handouts / "08_exercises.pdf").split())
+    text = " ".join(text_of(handouts / "12_exercises.pdf").split())
     assert "and run servo-z-analyse mine.csv. Explain" in text
 
 
