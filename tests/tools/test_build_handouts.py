@@ -18,17 +18,8 @@ from tools.handouts import build as build_handouts
 
 pytestmark = pytest.mark.slow  # kernels and typst: left out of `make check`
 
-NOTEBOOKS = [
-    "01_pulse_transfer_function",
-    "02_stability",
-    "03_step_response",
-    "04_experiment",
-    "05_errata",
-    "06_explorer",
-    "07_other_plants",
-    "12_exercises",
-    "13_glossary",
-]
+ROOT = Path(__file__).resolve().parents[2]
+NOTEBOOKS = sorted(p.stem for p in (ROOT / "notebooks").glob("[0-9][0-9]_*.ipynb"))
 
 
 def build(out, *extra):
