@@ -72,6 +72,7 @@ from .errors import (
     MissingDependencyError,
     MissingTranslation,
     NotExactError,
+    PrecisionError,
     QualityWarning,
     RunFormatError,
     ServoZError,
@@ -87,7 +88,7 @@ from .fractional_delay import (
 from .intersample import intersample_response, modified_pulse_transfer
 from .inverse_z import inverse_z
 from .jury import jury_conditions, jury_table
-from .numeric import evaluate_sequence
+from .numeric import evaluate_coefficients, evaluate_expression, evaluate_sequence
 from .regions import StableRegion, report_pi_polynomial, stable_region
 from .routh import hurwitz_conditions, hurwitz_matrix, hurwitz_minors, routh_array
 from .sampling_choice import (
@@ -189,6 +190,7 @@ __all__ = [
     "MissingDependencyError",
     "MissingTranslation",
     "NotExactError",
+    "PrecisionError",
     "QualityWarning",
     "QuantisationLimits",
     "Run",
@@ -214,6 +216,8 @@ __all__ = [
     "discrete_pid",
     "disturbance_offset",
     "error_constants",
+    "evaluate_coefficients",
+    "evaluate_expression",
     "evaluate_sequence",
     "final_value",
     "fractional_gain_bound",

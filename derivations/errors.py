@@ -19,6 +19,8 @@ class                                   raised when
 :class:`NotExactError`                  an exact result is out of reach for
                                         this input; the message names the
                                         documented alternative
+:class:`PrecisionError`                 a number cannot be vouched for to the
+                                        digits asked (it names what to raise)
 :class:`MissingDependencyError`         an optional package is not installed
                                         (the message names the extra)
 :class:`RunFormatError`                 a run file breaks the file format
@@ -56,6 +58,7 @@ __all__ = [
     "MissingDependencyError",
     "MissingTranslation",
     "NotExactError",
+    "PrecisionError",
     "QualityWarning",
     "RunFormatError",
     "ServoZError",
@@ -88,6 +91,16 @@ class NotExactError(ServoZError, ValueError):
 
     The message says why and names the documented alternative (a numeric or
     certified path, or a form of the input that can be done exactly).
+    """
+
+
+class PrecisionError(ServoZError, ArithmeticError):
+    """A number cannot be vouched for to the digits asked.
+
+    Raised when two evaluations at different working precisions disagree (the
+    exact form cancels more digits than the guard digits cover), or when roots
+    cannot be found to the precision asked.  The message names the ``dps`` to
+    try.
     """
 
 
