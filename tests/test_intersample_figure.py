@@ -150,3 +150,11 @@ def test_result_type_and_bad_input():
     for bad in (0, -1, 2.5, True):
         with pytest.raises(InvalidArgumentError):
             sampled_response(1 / s, s, 3, z, 0.1, samples=bad)
+
+
+def test_decimal_parameters_with_long_digits():
+    # identified parameters are floats with 17 significant digits: big integers in the closed form
+    Kc, Km = 0.027781060167087274, 59.847205975354306
+    resp = sampled_response(Km / s, s, Kc, z, 0.5, delay=1, r=60, samples=20, per_sample=4)
+    curve, _ = _ode_loop(lambda x, v: np.array([Km * v]), 1, 0.5, Kc, 1, 20, 4, r=60.0)
+    assert np.max(np.abs(resp.y - curve)) < 1e-7

@@ -114,6 +114,10 @@ def _numpy_function(expr: sp.Expr, args: tuple):
         lambda e: isinstance(e, sp.KroneckerDelta),
         lambda e: sp.Piecewise((1, sp.Eq(e.args[0], e.args[1])), (0, True)),
     )
+    # integers beyond float range of exactness (from decimal inputs) become 30-digit floats:
+    # NumPy cannot take sqrt/exp of a Python int that does not fit in 64 bits
+    big = {q: sp.Float(q, _DIGITS) for q in expr.atoms(sp.Rational) if max(abs(q.p), q.q) > 2**53}
+    expr = expr.xreplace(big) if big else expr
     free = expr.free_symbols - set(args)
     if free:
         raise InvalidArgumentError(
