@@ -235,7 +235,7 @@ GLOSSARY = (
     Term(
         "位置偏差定数",
         "いちへんさていすう",
-        "static position error constant",
+        "position error constant",
         "K_p",
         9,
         variants=("定常位置偏差定数", "位置誤差定数"),
@@ -243,7 +243,7 @@ GLOSSARY = (
     Term(
         "速度偏差定数",
         "そくどへんさていすう",
-        "static velocity error constant",
+        "velocity error constant",
         "K_v",
         9,
         variants=("定常速度偏差定数", "速度誤差定数"),
@@ -251,7 +251,7 @@ GLOSSARY = (
     Term(
         "加速度偏差定数",
         "かそくどへんさていすう",
-        "static acceleration error constant",
+        "acceleration error constant",
         "K_a",
         9,
         variants=("定常加速度偏差定数", "加速度誤差定数"),
