@@ -75,7 +75,7 @@ class Constants:
             basis = self._exp_bases.setdefault(m, [])
             combination = _small_combination(c, [b for b, _ in basis])
             if combination is None:
-                basis.append((c, self._generator(sp.exp(c * m), "E")))
+                basis.append((c, self._generator(exp_of(c * m), "E")))
                 combination = {len(basis) - 1: 1}
             for i, n in combination.items():
                 out *= basis[i][1] ** n
@@ -197,6 +197,20 @@ def _abstract(expr, consts: Constants, variables) -> sp.Expr:
         exponent = expr.exp if expr.is_Pow else expr.args[0]
         return consts._exp(exponent)
     return consts._generator(expr, "C")
+
+
+def exp_of(arg: sp.Expr) -> sp.Expr:
+    """``exp(arg)``, unevaluated when evaluation could only return it unchanged.
+
+    ``exp.eval`` tests every factor of a product with ``is_comparable``,
+    which for ``re(CRootOf(...))`` refines the root's isolating rectangle:
+    tenths of a second per root.  Without a ``log``, ``I``, ``pi`` or an
+    infinity in ``arg`` (and ``arg`` not a number) it returns nothing new,
+    so the unevaluated object is the same expression.
+    """
+    if arg.is_Number or arg.has(sp.log, sp.I, sp.pi, sp.oo, -sp.oo, sp.zoo, sp.nan):
+        return sp.exp(arg)
+    return sp.exp(arg, evaluate=False)
 
 
 def _exponent_terms(exponent) -> dict:

@@ -22,7 +22,7 @@ import sympy as sp
 
 from . import _checks
 from ._checks import basic, shorten
-from ._constants import abstract_constants
+from ._constants import abstract_constants, exp_of
 from ._fraction import has_complex_coefficients, split_fraction
 from ._laurent import local_coefficients
 from ._regimes import by_pole_structure
@@ -181,20 +181,20 @@ def _zoh_strictly_proper(fraction, roots, z, T, consts, shift=None):
         for root in how.real + how.complex:
             a = [consts.abstract(sp.expand(value_at(c, root))) for c in coeffs]
             if shift is not None:
-                base = consts.abstract(sp.exp(shift * consts.restore(root) * T))
+                base = consts.abstract(exp_of(shift * consts.restore(root) * T))
                 a = _shifted_coefficients(a, base, shift, T)
-            items.append((a, consts.abstract(sp.exp(consts.restore(root) * T)), m, None))
+            items.append((a, consts.abstract(exp_of(consts.restore(root) * T)), m, None))
         for u, v in how.pairs:
             a = [
                 consts.abstract(sp.expand(re)) + sp.I * consts.abstract(sp.expand(im))
                 for re, im in (real_imag_at(c, u, v) for c in coeffs)
             ]
             u0, v0 = consts.restore(u), consts.restore(v)
-            E = consts.abstract(sp.exp(u0 * T))
+            E = consts.abstract(exp_of(u0 * T))
             C = consts.abstract(sp.cos(v0 * T))
             S = consts.abstract(sp.sin(v0 * T))
             if shift is not None:
-                base = consts.abstract(sp.exp(shift * u0 * T)) * (
+                base = consts.abstract(exp_of(shift * u0 * T)) * (
                     consts.abstract(sp.cos(shift * v0 * T))
                     + sp.I * consts.abstract(sp.sin(shift * v0 * T))
                 )
@@ -251,7 +251,7 @@ def _sum_pieces(items, z, T, J, generators, params):
         total += term
     # multiply by (z - 1)/z: z divides every piece; (z - 1) cancels against the
     # pole of F at s = 0 when there is one (there is none if G(0) = 0)
-    total = total.exquo(z_poly)
+    total = _divide_by_z(total, z)
     factors, cancelled = [], False
     for _, _, base, power in pieces:
         if base == z - 1 and not cancelled:
@@ -261,6 +261,23 @@ def _sum_pieces(items, z, T, J, generators, params):
     if not cancelled:
         total *= z_poly - 1
     return _coefficients_in_z(total, J, z), factors
+
+
+def _divide_by_z(total: sp.Poly, z) -> sp.Poly:
+    """``total / z`` by lowering the power of z in each term (z divides every term).
+
+    The same as ``total.exquo(z)``, which runs the general multivariate
+    division: seconds for a quintic with a fractional delay, here milliseconds.
+    """
+    iz = total.gens.index(z)
+    terms = {}
+    for monom, c in total.terms():
+        if monom[iz] == 0:
+            raise AssertionError("z does not divide the summed numerator")  # pragma: no cover
+        terms[monom[:iz] + (monom[iz] - 1,) + monom[iz + 1 :]] = c
+    if not terms:
+        return total
+    return sp.Poly.from_dict(terms, *total.gens, domain=total.domain)
 
 
 def _coefficients_in_z(total: sp.Poly, J, z) -> dict:
