@@ -215,6 +215,31 @@ GLOSSARY = (
     Term("リミットサイクル", "", "limit cycle", "", 4, variants=("リミット・サイクル",)),
     Term("実効ループゲイン", "じっこうループゲイン", "effective loop gain", "g K_c K_m", 4),
     Term("時定数", "じていすう", "time constant", "\\tau", 7, variants=("時間定数",)),
+    # chapter 10
+    Term(
+        "修正z変換",
+        "しゅうせいゼットへんかん",
+        "modified z-transform",
+        "",
+        10,
+        variants=("修正Z変換", "変形z変換", "拡張z変換"),
+    ),
+    Term(
+        "状態空間表現",
+        "じょうたいくうかんひょうげん",
+        "state-space representation",
+        "",
+        10,
+        variants=("状態方程式表現", "状態空間モデル表現"),
+    ),
+    Term(
+        "状態遷移行列",
+        "じょうたいせんいぎょうれつ",
+        "state transition matrix",
+        "\\Phi",
+        10,
+    ),
+    Term("離散化", "りさんか", "discretisation", "", 10, variants=("離散時間化",)),
 )
 
 
