@@ -82,7 +82,7 @@ FORBIDDEN = {
         r"\(0, min\(",
         r"\bPiecewise\b",
         r"\bRootSum\b",
-        r"\bLambda\b",
+        r"(?-i:\bLambda\b)",  # sympy's Lambda, not LaTeX's \\lambda
         r"λ\s*[a-z]?\s*[:→]",
         r"(?-i:\bTrue\b|\bFalse\b|\bNone\b)",
         r"\bfor T = 1/\(4",
