@@ -282,6 +282,23 @@ GLOSSARY = (
         9,
         variants=("サンプル点間応答", "サンプリング間応答"),
     ),
+    # chapter 10
+    Term(
+        "状態空間表現",
+        "じょうたいくうかんひょうげん",
+        "state-space representation",
+        "",
+        10,
+        variants=("状態方程式表現", "状態空間モデル表現"),
+    ),
+    Term(
+        "状態遷移行列",
+        "じょうたいせんいぎょうれつ",
+        "state transition matrix",
+        "\\Phi",
+        10,
+    ),
+    Term("離散化", "りさんか", "discretisation", "", 10, variants=("離散時間化",)),
 )
 
 
