@@ -72,6 +72,7 @@ bench: $(STAMP)
 	$(PY) -m bench.bench_frequency
 	$(PY) -m bench.bench_steady_state
 	$(PY) -m bench.bench_controllers
+	$(PY) -m bench.bench_fractional_delay
 	$(PY) -m bench.bench_compare
 	$(PY) -m bench.bench_lab
 	$(PY) -m bench.bench_builder
