@@ -31,7 +31,8 @@ The package has three layers, each a folder:
   pole placement), :mod:`derivations.statespace` (exact Phi, Gamma,
   Gamma0, Gamma1), :mod:`derivations.regions` (the stable region of two
   parameters, D-decomposition curves), :mod:`derivations.sampling_choice`
-  (rules of thumb for T, alias frequency, quantisation).  Modules whose names start with ``_`` are
+  (rules of thumb for T, alias frequency, quantisation), :mod:`derivations.sampling_period`
+  (the stable range of T itself, with T inside exponentials, certified).  Modules whose names start with ``_`` are
   internals.
 * **the lab** (:mod:`derivations.lab`): the measured runs and their file
   format (:func:`load_run`, :func:`bundled_runs`), the hardware model
@@ -97,6 +98,7 @@ from .sampling_choice import (
     period_from_rise_time,
     quantisation_limits,
 )
+from .sampling_period import CertifiedEndpoint, StablePeriods, stable_sampling_periods
 from .stability import is_schur_stable, stable_interval
 from .statespace import (
     SampledStateSpace,
@@ -174,6 +176,7 @@ def __dir__():
 __all__ = [
     "DID_NOT_RISE",
     "DID_NOT_SETTLE",
+    "CertifiedEndpoint",
     "DeadbeatDesign",
     "DecodeError",
     "ErrorConstants",
@@ -194,6 +197,7 @@ __all__ = [
     "Run",
     "RunFormatError",
     "SampledStateSpace",
+    "StablePeriods",
     "ServoModel",
     "ServoZError",
     "SimulatedRun",
@@ -238,6 +242,7 @@ __all__ = [
     "modified_pulse_transfer",
     "period_from_crossover",
     "period_from_rise_time",
+    "stable_sampling_periods",
     "place_gains",
     "poles_from_damping",
     "predicted_limit_cycle",
