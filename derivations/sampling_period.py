@@ -47,6 +47,7 @@ __all__ = ["CertifiedEndpoint", "StablePeriods", "stable_sampling_periods"]
 
 _TAYLOR_ORDER = 12  # highest order of the first nonzero derivative at T = 0
 _MAX_SPLITS = 200_000  # subintervals examined before giving up
+DEFAULT_TOLERANCE = sp.Rational(1, 10**12)
 
 
 @dataclass(frozen=True)
@@ -290,7 +291,7 @@ def _functions(P: sp.Expr, z: sp.Symbol) -> list[sp.Expr]:
 
 
 def stable_sampling_periods(
-    poly, z, T, upper, *, lower=0, tolerance=sp.Rational(1, 10**12)
+    poly, z, T, upper, *, lower=0, tolerance=DEFAULT_TOLERANCE
 ) -> StablePeriods:
     """The periods ``T`` in ``(lower, upper]`` at which every root of ``poly`` has ``|z| < 1``.
 
@@ -413,7 +414,7 @@ def stable_sampling_periods(
         signs = [fn.point_sign(t) for fn in fns]
         if None in signs:  # pragma: no cover  (no zero lies between brackets)
             raise NotExactError(f"the sign of a condition at T = {t} could not be proved")
-        stable = all(s > 0 for s in signs)
+        stable = all(s is not None and s > 0 for s in signs)
         left = CertifiedEndpoint(a, a) if i == 0 else CertifiedEndpoint(cuts[i - 1], a)
         if stable and open_start is None:
             open_start = left
