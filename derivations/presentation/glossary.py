@@ -215,6 +215,29 @@ GLOSSARY = (
     Term("リミットサイクル", "", "limit cycle", "", 4, variants=("リミット・サイクル",)),
     Term("実効ループゲイン", "じっこうループゲイン", "effective loop gain", "g K_c K_m", 4),
     Term("時定数", "じていすう", "time constant", "\\tau", 7, variants=("時間定数",)),
+    # chapter 11
+    Term(
+        "PI制御",
+        "ピーアイせいぎょ",
+        "PI control",
+        "K_p + K_i T z/(z-1)",
+        11,
+        variants=("比例積分制御",),
+    ),
+    Term(
+        "進み補償",
+        "すすみほしょう",
+        "lead compensation",
+        "k (s+a)/(s+b)",
+        11,
+        variants=("位相進み補償",),
+    ),
+    Term("デッドビート制御", "", "deadbeat control", "", 11, variants=("有限整定制御",)),
+    Term("極配置", "きょくはいち", "pole placement", "", 11),
+    Term("タスティン変換", "タスティンへんかん", "Tustin's method", "s = 2(z-1)/(T(z+1))", 11),
+    Term("整合z変換", "せいごうゼットへんかん", "matched pole-zero mapping", "z = e^{sT}", 11),
+    Term("一次ホールド", "いちじホールド", "first-order hold", "", 11, variants=("1次ホールド",)),
+    Term("エイリアシング", "", "aliasing", "", 11, variants=("折り返し雑音",)),
 )
 
 
