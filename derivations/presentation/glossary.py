@@ -299,6 +299,29 @@ GLOSSARY = (
         10,
     ),
     Term("離散化", "りさんか", "discretisation", "", 10, variants=("離散時間化",)),
+    # chapter 11
+    Term(
+        "PI制御",
+        "ピーアイせいぎょ",
+        "PI control",
+        "K_p + K_i T z/(z-1)",
+        11,
+        variants=("比例積分制御",),
+    ),
+    Term(
+        "進み補償",
+        "すすみほしょう",
+        "lead compensation",
+        "k (s+a)/(s+b)",
+        11,
+        variants=("位相進み補償",),
+    ),
+    Term("デッドビート制御", "", "deadbeat control", "", 11, variants=("有限整定制御",)),
+    Term("極配置", "きょくはいち", "pole placement", "", 11),
+    Term("タスティン変換", "タスティンへんかん", "Tustin's method", "s = 2(z-1)/(T(z+1))", 11),
+    Term("整合z変換", "せいごうゼットへんかん", "matched pole-zero mapping", "z = e^{sT}", 11),
+    Term("一次ホールド", "いちじホールド", "first-order hold", "", 11, variants=("1次ホールド",)),
+    Term("エイリアシング", "", "aliasing", "", 11, variants=("折り返し雑音",)),
 )
 
 
