@@ -433,12 +433,78 @@ def _tidy(expr) -> sp.Expr:
     return shorter if sp.count_ops(shorter) <= sp.count_ops(expr) else expr
 
 
-def _gain_margin(c, loop: _OnCircle, T):
+def _linear_factors(P: sp.Poly):
+    """``(|lead|, roots with multiplicity)`` if ``P`` splits into rational linear factors, else None."""
+    coeffs = P.all_coeffs()
+    if not all(c.is_Rational for c in coeffs):
+        return None
+    lead, factors = sp.factor_list(P.as_expr(), *P.gens)
+    roots = []
+    for f, r in factors:
+        f = sp.Poly(f, *P.gens)
+        if f.degree() != 1:
+            return None
+        a, b = f.all_coeffs()
+        lead *= a**r
+        roots.append((-b / a, r))
+    return abs(lead), roots
+
+
+def _distance(p, theta) -> sp.Expr:
+    """``|e^{i theta} - p|`` for rational ``p``, theta in [0, pi]: half angles at p = +-1."""
+    if p == 1:
+        return 2 * sp.sin(theta / 2)
+    if p == -1:
+        return 2 * sp.cos(theta / 2)
+    if p == 0:
+        return sp.Integer(1)
+    return sp.sqrt(1 - 2 * p * sp.cos(theta) + p**2)
+
+
+def _modulus_ratio(N: sp.Poly, D: sp.Poly, x):
+    """``|D/N|`` at ``z = e^{i theta}``, ``cos theta = x``, as a product of distances, or None.
+
+    Only when ``theta`` is a rational multiple of pi and both polynomials
+    split into rational linear factors; at a phase crossover this is the
+    gain ``-E/A`` (``L`` real and negative there, so ``Re N conj D = -|N||D|``),
+    in the short form ``2 sin(pi/14)`` where ``-E/A`` reads
+    ``(2 - 2 cos(pi/7))/(2 cos(3 pi/7))`` and SymPy's ``fu`` needs 0.2 s to
+    shorten it.
+    """
+    theta = _theta(x)
+    if isinstance(theta, sp.Float) or not (theta / sp.pi).is_Rational:
+        return None
+    split = [_linear_factors(P) for P in (N, D)]
+    if None in split:
+        return None
+    (n_lead, n_roots), (d_lead, d_roots) = split
+    value = d_lead / n_lead
+    for p, r in d_roots:
+        value *= _distance(p, theta) ** r
+    for p, r in n_roots:
+        value /= _distance(p, theta) ** r
+    return value
+
+
+def _crossing_gain(N: sp.Poly, D: sp.Poly, x, a, e):
+    """``(gain, short)``: ``-E/A`` at a phase crossover, shortened; ``short``: without ``fu``."""
+    distances = _modulus_ratio(N, D, x)
+    if distances is None:
+        return _tidy(-e / a), False
+    raw = -e / a
+    if not raw.has(sp.cos, sp.sin) and _algebraic(raw):
+        return min((_value(raw), distances), key=sp.count_ops), True
+    return distances, True
+
+
+def _gain_margin(c, loop: _OnCircle, T, N: sp.Poly, D: sp.Poly):
     """Gain margin and phase crossover: ``G_i / c`` chosen as python-control does."""
     found = _phase_crossings(loop)
     if not found:
         return sp.oo, sp.nan, ()
-    gains = sorted(((_tidy(-e / a), x) for x, a, e in found), key=lambda item: _numeric(item[0]))
+    rows = [(_crossing_gain(N, D, x, a, e), x) for x, a, e in found]
+    gains = sorted(((G, x) for (G, _), x in rows), key=lambda item: _numeric(item[0]))
+    short = all(flag for (_, flag), _ in rows)
     freqs = tuple(sorted((_value(_theta(x) / T) for _, x in gains), key=_numeric))
     if c.is_number:
         best = min(gains, key=lambda item: abs(sp.log(_numeric(item[0]) / _numeric(c))))
@@ -446,7 +512,11 @@ def _gain_margin(c, loop: _OnCircle, T):
     # symbolic c: |log(G_i/c)| is smallest for the G_i nearest c; the breaks are sqrt(G_i G_j)
     pieces_gm, pieces_w = [], []
     for i, (G, x) in enumerate(gains):
-        cond = c < _tidy(sp.sqrt(G * gains[i + 1][0])) if i + 1 < len(gains) else True
+        if i + 1 < len(gains):
+            middle = sp.sqrt(G * gains[i + 1][0])
+            cond = c < (middle if short else _tidy(middle))
+        else:
+            cond = True
         pieces_gm.append((G / c, cond))
         pieces_w.append((_theta(x) / T, cond))
     return sp.Piecewise(*pieces_gm), sp.Piecewise(*pieces_w), freqs
@@ -551,7 +621,7 @@ def margins(L, z, T) -> Margins:
 
 def _margins(c, N0, D0, T) -> Margins:
     loop = _cos_polynomials(N0, D0)
-    gm, wpc, phase_freqs = _gain_margin(c, loop, T)
+    gm, wpc, phase_freqs = _gain_margin(c, loop, T, N0, D0)
     pm, wgc, dm, gain_freqs = _phase_margin(c, loop, T)
     return Margins(
         gain_margin=gm,

@@ -107,6 +107,28 @@ def _grid(ax, T: float, zetas, fractions):
         )
 
 
+def _shade(ax, region) -> None:
+    """Fill the z-plane points with ``|z| <= radius`` and damping ratio ``>= zeta_min``."""
+    radius, zeta_min = float(region.radius), float(region.zeta_min)
+    grid = np.linspace(-1.05, 1.05, 421)
+    X, Y = np.meshgrid(grid, grid)
+    Z = X + 1j * Y
+    with np.errstate(divide="ignore", invalid="ignore"):
+        S = np.log(Z)  # s T of each point (principal branch)
+        zeta = np.where(np.abs(S) > 0, -S.real / np.abs(S), 1.0)
+    mask = (np.abs(Z) <= radius) & (zeta >= zeta_min)
+    ax.contourf(X, Y, mask.astype(float), levels=[0.5, 1.5], colors=["#f6d28b"], zorder=0)
+    ax.contour(X, Y, mask.astype(float), levels=[0.5], colors=["#b07b10"], linewidths=0.8)
+    ax.plot(
+        [],
+        [],
+        "s",
+        color="#f6d28b",
+        ms=8,
+        label=f"許容領域 admissible, ζ ≥ {zeta_min:.2f}, |z| ≤ {radius:.2f}",
+    )
+
+
 def locus_figure(
     L,
     z,
@@ -115,6 +137,8 @@ def locus_figure(
     *,
     zetas=(0.2, 0.4, 0.6, 0.8),
     frequencies=(0.2, 0.4, 0.6, 0.8, 1.0),
+    region=None,
+    title: str | None = None,
 ) -> Figure:
     """The root locus of ``K L(z)``, K >= 0, with the unit circle and the zeta / omega_n grid.
 
@@ -132,6 +156,11 @@ def locus_figure(
         Damping ratios of the constant-zeta curves.
     frequencies : sequence of float
         ``omega_n T / pi`` of the constant-omega_n curves.
+    region : PoleRegion, optional
+        Shade the admissible poles (:func:`~derivations.servo_loop.margins.admissible_pole_region`):
+        damping ratio at least ``zeta_min`` and ``|z|`` at most ``radius``.
+    title : str, optional
+        The axes title (default: the range of K).
 
     Returns
     -------
@@ -145,6 +174,8 @@ def locus_figure(
         fig = Figure(figsize=(5.2, 5.2))
         ax = fig.add_subplot()
         _grid(ax, T, zetas, frequencies)
+        if region is not None:
+            _shade(ax, region)
         t = np.linspace(0, 2 * np.pi, 400)
         ax.plot(np.cos(t), np.sin(t), color="k", lw=1.0, label="単位円 unit circle |z| = 1")
         for j in range(roots.shape[1]):
@@ -175,7 +206,10 @@ def locus_figure(
         ax.set_ylim(-min(reach, 3.0), min(reach, 3.0))
         ax.set_xlabel(RE_Z_LABEL)
         ax.set_ylabel(IM_Z_LABEL)
-        ax.set_title(f"根軌跡 root locus, K = 0 … {gains[-1]:.3g}", fontsize=10)
+        ax.set_title(
+            title if title is not None else f"根軌跡 root locus, K = 0 … {gains[-1]:.3g}",
+            fontsize=10,
+        )
         ax.legend(fontsize=7, loc="lower left")
         ax.grid(False)
     return fig
