@@ -85,3 +85,11 @@ def test_region_and_admissible_gains():
     assert math.isclose(zeta, float(r.zeta_min), rel_tol=1e-9)
     with pytest.raises(InvalidArgumentError):
         admissible_pole_region(sp.Rational(3, 2), 2, T)
+
+
+def test_admissible_gains_without_delay():
+    # d = 0: one pole at 1 - x; inside the radius from x = 1 - radius on
+    r = admissible_pole_region(sp.Rational(1, 10), 2, T)
+    ((low, _),) = report_admissible_gains(0, r)
+    assert math.isclose(low, 1 - float(r.radius), rel_tol=1e-9)
+    assert report_admissible_gains(2, r) == []

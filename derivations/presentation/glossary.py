@@ -215,6 +215,57 @@ GLOSSARY = (
     Term("リミットサイクル", "", "limit cycle", "", 4, variants=("リミット・サイクル",)),
     Term("実効ループゲイン", "じっこうループゲイン", "effective loop gain", "g K_c K_m", 4),
     Term("時定数", "じていすう", "time constant", "\\tau", 7, variants=("時間定数",)),
+    # chapter 8
+    Term(
+        "分岐点",
+        "ぶんきてん",
+        "breakaway point (root locus)",
+        "z_b",
+        8,
+        variants=("離脱点", "ブレークアウェイ点"),
+    ),
+    Term("漸近線", "ぜんきんせん", "asymptote (root locus)", "", 8),
+    Term(
+        "周波数応答",
+        "しゅうはすうおうとう",
+        "frequency response",
+        "L(e^{i\\omega T})",
+        8,
+        variants=("周波数特性",),
+    ),
+    Term(
+        "ゲイン交差周波数",
+        "ゲインこうさしゅうはすう",
+        "gain-crossover frequency",
+        "\\omega_{gc}",
+        8,
+        variants=("ゲインクロスオーバー周波数", "ゲイン交点周波数"),
+    ),
+    Term(
+        "位相交差周波数",
+        "いそうこうさしゅうはすう",
+        "phase-crossover frequency",
+        "\\omega_{pc}",
+        8,
+        variants=("位相クロスオーバー周波数", "位相交点周波数"),
+    ),
+    Term(
+        "ゲイン余裕",
+        "ゲインよゆう",
+        "gain margin",
+        "GM",
+        8,
+        variants=("利得余裕", "ゲインマージン"),
+    ),
+    Term("位相余裕", "いそうよゆう", "phase margin", "PM", 8, variants=("位相マージン",)),
+    Term(
+        "むだ時間余裕",
+        "むだじかんよゆう",
+        "delay margin",
+        "DM",
+        8,
+        variants=("遅れ時間余裕", "無駄時間余裕", "むだ時間マージン"),
+    ),
 )
 
 

@@ -125,7 +125,7 @@ def _shade(ax, region) -> None:
         "s",
         color="#f6d28b",
         ms=8,
-        label=f"許容領域 admissible, ζ ≥ {zeta_min:.2f}, |z| ≤ {radius:.2f}",
+        label=f"許容領域 admissible, $\\zeta \\geq {zeta_min:.2f}$, $|z| \\leq {radius:.2f}$",
     )
 
 

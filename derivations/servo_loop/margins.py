@@ -226,7 +226,8 @@ def admissible_pole_region(overshoot, settling_time, T, band=_BAND) -> PoleRegio
 
 def _poles(d: int, x: float) -> np.ndarray:
     coeffs = np.zeros(d + 2)
-    coeffs[0], coeffs[1], coeffs[-1] = 1.0, -1.0, x
+    coeffs[0], coeffs[1] = 1.0, -1.0
+    coeffs[-1] += x
     return np.roots(coeffs)
 
 
