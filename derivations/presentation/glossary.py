@@ -219,12 +219,12 @@ GLOSSARY = (
     Term(
         "分岐点",
         "ぶんきてん",
-        "breakaway point (root locus)",
+        "breakaway point",
         "z_b",
         8,
         variants=("離脱点", "ブレークアウェイ点"),
     ),
-    Term("漸近線", "ぜんきんせん", "asymptote (root locus)", "", 8),
+    Term("漸近線", "ぜんきんせん", "asymptote", "", 8),
     Term(
         "周波数応答",
         "しゅうはすうおうとう",

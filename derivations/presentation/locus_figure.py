@@ -92,7 +92,7 @@ def _grid(ax, T: float, zetas, fractions):
         zz = np.exp(wnT * (-zeta + 1j * np.sqrt(1 - zeta**2)))
         for sign in (1, -1):
             ax.plot(zz.real, sign * zz.imag, color="0.75", lw=0.6, zorder=0)
-        ax.annotate(f"ζ = {zeta:g}", (zz[60].real, zz[60].imag), fontsize=6, color="0.45")
+        ax.annotate(f"ζ = {zeta:g}", (zz[60].real, zz[60].imag), fontsize=9, color="0.35")
     zeta = np.linspace(0, 1, 100)
     for f in fractions:
         wnT = f * np.pi
@@ -100,10 +100,12 @@ def _grid(ax, T: float, zetas, fractions):
         for sign in (1, -1):
             ax.plot(zz.real, sign * zz.imag, color="0.75", lw=0.6, ls="--", zorder=0)
         ax.annotate(
-            f"ωn = {f:g}π/T = {wnT / T:.3g} rad/s",
+            f"ωn = {wnT / T:.3g} rad/s",
             (zz[0].real, zz[0].imag),
-            fontsize=6,
-            color="0.45",
+            xytext=(zz[0].real * 1.04, zz[0].imag * 1.04 + 0.02),
+            fontsize=9,
+            color="0.35",
+            ha="left" if zz[0].real >= 0 else "right",
         )
 
 
@@ -171,7 +173,7 @@ def locus_figure(
     gains, roots = locus_points(L, z, gains)
     n, d = _coefficients(L, z)
     with style():
-        fig = Figure(figsize=(5.2, 5.2))
+        fig = Figure(figsize=(6.4, 7.4), layout="constrained")
         ax = fig.add_subplot()
         _grid(ax, T, zetas, frequencies)
         if region is not None:
@@ -204,12 +206,13 @@ def locus_figure(
         reach = max(1.2, float(np.max(np.abs(roots))) * 1.05)
         ax.set_xlim(-min(reach, 3.0), min(reach, 3.0))
         ax.set_ylim(-min(reach, 3.0), min(reach, 3.0))
-        ax.set_xlabel(RE_Z_LABEL)
-        ax.set_ylabel(IM_Z_LABEL)
+        ax.set_xlabel(RE_Z_LABEL, fontsize=11)
+        ax.set_ylabel(IM_Z_LABEL, fontsize=11)
+        ax.tick_params(labelsize=11)
         ax.set_title(
             title if title is not None else f"根軌跡 root locus, K = 0 … {gains[-1]:.3g}",
-            fontsize=10,
+            fontsize=11,
         )
-        ax.legend(fontsize=7, loc="lower left")
+        ax.legend(fontsize=10, loc="upper center", bbox_to_anchor=(0.5, -0.1), ncol=2)
         ax.grid(False)
     return fig
