@@ -99,13 +99,15 @@ def _grid(ax, T: float, zetas, fractions):
         zz = np.exp(wnT * (-zeta + 1j * np.sqrt(1 - zeta**2)))
         for sign in (1, -1):
             ax.plot(zz.real, sign * zz.imag, color="0.75", lw=0.6, ls="--", zorder=0)
+        x0, y0 = zz[0].real, zz[0].imag
+        inside = x0 < -0.5  # near z = -1 the label goes inside the circle, clear of the axis
         ax.annotate(
             f"ωn = {wnT / T:.3g} rad/s",
-            (zz[0].real, zz[0].imag),
-            xytext=(zz[0].real * 1.04, zz[0].imag * 1.04 + 0.02),
+            (x0, y0),
+            xytext=(x0 + 0.03, y0 + 0.03) if inside else (x0 * 1.04, y0 * 1.04 + 0.02),
             fontsize=9,
             color="0.35",
-            ha="left" if zz[0].real >= 0 else "right",
+            ha="left" if inside or x0 >= 0 else "right",
         )
 
 
@@ -173,7 +175,7 @@ def locus_figure(
     gains, roots = locus_points(L, z, gains)
     n, d = _coefficients(L, z)
     with style():
-        fig = Figure(figsize=(6.4, 7.4), layout="constrained")
+        fig = Figure(figsize=(5.8, 6.8), layout="constrained")
         ax = fig.add_subplot()
         _grid(ax, T, zetas, frequencies)
         if region is not None:
