@@ -228,16 +228,22 @@ def _cos_polynomials(N: sp.Poly, D: sp.Poly) -> _OnCircle:
 
 
 def _cos_of_rational_pi(f: sp.Poly):
-    """Roots of an irreducible rational ``f`` as ``cos(2 pi k/n)`` if ``f`` is their minimal polynomial."""
+    """Roots of an irreducible rational ``f`` as ``cos(2 pi k/n)`` if ``f`` is their minimal polynomial.
+
+    With ``x = (w + 1/w)/2`` the polynomial ``w^m f(x)`` (``m = deg f``) is, up to
+    a constant, the cyclotomic polynomial ``Phi_n(w)`` exactly when the roots
+    of ``f`` are the ``cos(2 pi k/n)``, ``gcd(k, n) = 1``: a comparison of
+    coefficients (``minimal_polynomial`` of each candidate cosine costs 20 ms).
+    """
     m = f.degree()
     if m > 12:
         return None
-    monic = f.monic()
+    w = sp.Dummy("w")
+    lifted = sp.Poly(sp.expand(w**m * f.as_expr().subs(_X, (w + 1 / w) / 2)), w).monic()
     for n in range(3, 8 * m + 8):
         if sp.totient(n) != 2 * m:
             continue
-        mp = sp.Poly(sp.minimal_polynomial(sp.cos(2 * sp.pi / n), _X), _X).monic()
-        if mp == monic:
+        if lifted.all_coeffs() == sp.Poly(sp.cyclotomic_poly(n, w), w).all_coeffs():
             return [
                 sp.cos(2 * sp.pi * sp.Rational(k, n))
                 for k in range(1, (n + 1) // 2)
