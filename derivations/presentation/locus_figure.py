@@ -92,19 +92,45 @@ def _grid(ax, T: float, zetas, fractions):
         zz = np.exp(wnT * (-zeta + 1j * np.sqrt(1 - zeta**2)))
         for sign in (1, -1):
             ax.plot(zz.real, sign * zz.imag, color="0.75", lw=0.6, zorder=0)
-        ax.annotate(f"ζ = {zeta:g}", (zz[60].real, zz[60].imag), fontsize=6, color="0.45")
+        ax.annotate(f"ζ = {zeta:g}", (zz[60].real, zz[60].imag), fontsize=9, color="0.35")
     zeta = np.linspace(0, 1, 100)
     for f in fractions:
         wnT = f * np.pi
         zz = np.exp(wnT * (-zeta + 1j * np.sqrt(1 - zeta**2)))
         for sign in (1, -1):
             ax.plot(zz.real, sign * zz.imag, color="0.75", lw=0.6, ls="--", zorder=0)
+        x0, y0 = zz[0].real, zz[0].imag
+        inside = x0 < -0.5  # near z = -1 the label goes inside the circle, clear of the axis
         ax.annotate(
-            f"ωn = {f:g}π/T = {wnT / T:.3g} rad/s",
-            (zz[0].real, zz[0].imag),
-            fontsize=6,
-            color="0.45",
+            f"ωn = {wnT / T:.3g} rad/s",
+            (x0, y0),
+            xytext=(x0 + 0.03, y0 + 0.03) if inside else (x0 * 1.04, y0 * 1.04 + 0.02),
+            fontsize=9,
+            color="0.35",
+            ha="left" if inside or x0 >= 0 else "right",
         )
+
+
+def _shade(ax, region) -> None:
+    """Fill the z-plane points with ``|z| <= radius`` and damping ratio ``>= zeta_min``."""
+    radius, zeta_min = float(region.radius), float(region.zeta_min)
+    grid = np.linspace(-1.05, 1.05, 421)
+    X, Y = np.meshgrid(grid, grid)
+    Z = X + 1j * Y
+    with np.errstate(divide="ignore", invalid="ignore"):
+        S = np.log(Z)  # s T of each point (principal branch)
+        zeta = np.where(np.abs(S) > 0, -S.real / np.abs(S), 1.0)
+    mask = (np.abs(Z) <= radius) & (zeta >= zeta_min)
+    ax.contourf(X, Y, mask.astype(float), levels=[0.5, 1.5], colors=["#f6d28b"], zorder=0)
+    ax.contour(X, Y, mask.astype(float), levels=[0.5], colors=["#b07b10"], linewidths=0.8)
+    ax.plot(
+        [],
+        [],
+        "s",
+        color="#f6d28b",
+        ms=8,
+        label=f"許容領域 admissible, $\\zeta \\geq {zeta_min:.2f}$, $|z| \\leq {radius:.2f}$",
+    )
 
 
 def locus_figure(
@@ -115,6 +141,8 @@ def locus_figure(
     *,
     zetas=(0.2, 0.4, 0.6, 0.8),
     frequencies=(0.2, 0.4, 0.6, 0.8, 1.0),
+    region=None,
+    title: str | None = None,
 ) -> Figure:
     """The root locus of ``K L(z)``, K >= 0, with the unit circle and the zeta / omega_n grid.
 
@@ -132,6 +160,11 @@ def locus_figure(
         Damping ratios of the constant-zeta curves.
     frequencies : sequence of float
         ``omega_n T / pi`` of the constant-omega_n curves.
+    region : PoleRegion, optional
+        Shade the admissible poles (:func:`~derivations.servo_loop.margins.admissible_pole_region`):
+        damping ratio at least ``zeta_min`` and ``|z|`` at most ``radius``.
+    title : str, optional
+        The axes title (default: the range of K).
 
     Returns
     -------
@@ -142,9 +175,11 @@ def locus_figure(
     gains, roots = locus_points(L, z, gains)
     n, d = _coefficients(L, z)
     with style():
-        fig = Figure(figsize=(5.2, 5.2))
+        fig = Figure(figsize=(5.8, 6.8), layout="constrained")
         ax = fig.add_subplot()
         _grid(ax, T, zetas, frequencies)
+        if region is not None:
+            _shade(ax, region)
         t = np.linspace(0, 2 * np.pi, 400)
         ax.plot(np.cos(t), np.sin(t), color="k", lw=1.0, label="単位円 unit circle |z| = 1")
         for j in range(roots.shape[1]):
@@ -173,9 +208,13 @@ def locus_figure(
         reach = max(1.2, float(np.max(np.abs(roots))) * 1.05)
         ax.set_xlim(-min(reach, 3.0), min(reach, 3.0))
         ax.set_ylim(-min(reach, 3.0), min(reach, 3.0))
-        ax.set_xlabel(RE_Z_LABEL)
-        ax.set_ylabel(IM_Z_LABEL)
-        ax.set_title(f"根軌跡 root locus, K = 0 … {gains[-1]:.3g}", fontsize=10)
-        ax.legend(fontsize=7, loc="lower left")
+        ax.set_xlabel(RE_Z_LABEL, fontsize=11)
+        ax.set_ylabel(IM_Z_LABEL, fontsize=11)
+        ax.tick_params(labelsize=11)
+        ax.set_title(
+            title if title is not None else f"根軌跡 root locus, K = 0 … {gains[-1]:.3g}",
+            fontsize=11,
+        )
+        ax.legend(fontsize=10, loc="upper center", bbox_to_anchor=(0.5, -0.1), ncol=2)
         ax.grid(False)
     return fig
