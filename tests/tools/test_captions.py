@@ -148,6 +148,11 @@ def _tables(text: str) -> list[int]:
     ]
 
 
+def _cells(row: str) -> int:
+    """Cells of a table row: the unescaped '|' separators, less one."""
+    return len(re.findall(r"(?<!\\)\|", row.strip())) - 1
+
+
 def table_faults(nb, chapter: int, lang: str) -> tuple[list[str], set[str]]:
     """Faults of the tables' captions, and the table numbers defined."""
     pattern = caption_pattern("table", lang)
@@ -158,6 +163,15 @@ def table_faults(nb, chapter: int, lang: str) -> tuple[list[str], set[str]]:
         starts = set(_tables(text))
         for j, line in enumerate(lines):
             if j in starts:
+                width = _cells(lines[j])
+                for row in lines[j + 2 :]:
+                    if not TABLE_ROW.match(row):
+                        break
+                    if _cells(row) != width:
+                        faults.append(
+                            f"cell {i}: table row with {_cells(row)} cells under a header of {width} "
+                            f"(a '|' inside a cell?): {row.strip()[:60]}"
+                        )
                 m = pattern.match(previous.strip())
                 if m is None:
                     faults.append(
@@ -324,6 +338,14 @@ def test_the_check_finds_bad_captions():
     assert "table caption with no table after it" in text
     assert "mentions figure 3.7 which no caption defines" in text
     assert "mentions table 3.9 which no caption defines" in text
+    broken = nbformat.v4.new_notebook(
+        cells=[
+            nbformat.v4.new_markdown_cell(
+                "**Table 3.1** — A pipe in a cell.\n\n| a | b |\n|---|---|\n| max |p| | 2 |"
+            )
+        ]
+    )
+    assert "table row with 4 cells under a header of 2" in "\n".join(faults_of(broken, 3, "en"))
     ja = nbformat.v4.new_notebook(
         cells=[
             _figure_cell(),
