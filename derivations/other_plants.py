@@ -237,7 +237,9 @@ def bound_in_ratio(bound: sp.Expr, T: sp.Symbol, tau: sp.Symbol, x: sp.Symbol) -
     >>> bound_in_ratio(sp.Min(2 / T, 1 / T + 1 / tau), T, tau, x)
     [2/x, (x + 1)/x]
     """
-    terms = [sp.cancel(sp.expand_power_exp(arg.subs(T, x * tau) * tau)) for arg in _min_terms(bound)]
+    terms = [
+        sp.cancel(sp.expand_power_exp(arg.subs(T, x * tau) * tau)) for arg in _min_terms(bound)
+    ]
     left = set().union(*(t.free_symbols for t in terms)) - {x}
     if left:
         raise InvalidArgumentError(

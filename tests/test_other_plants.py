@@ -116,7 +116,11 @@ def test_pole_modulus_mp_straddles_the_quartic_bound():
     sup = stable_interval(chi, z, K).sup
     with mpmath.workdps(60):
         Kf, eps = mpmath.mpf(str(sup)), mpmath.mpf(10) ** -30
-        assert pole_modulus_mp(chi, z, K, Kf * (1 - eps)) < 1 < pole_modulus_mp(chi, z, K, Kf * (1 + eps))
+        assert (
+            pole_modulus_mp(chi, z, K, Kf * (1 - eps))
+            < 1
+            < pole_modulus_mp(chi, z, K, Kf * (1 + eps))
+        )
     assert float(sup) == pytest.approx(0.8521199830, abs=1e-10)
 
 

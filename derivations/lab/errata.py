@@ -226,9 +226,9 @@ ERRATA = (
     ),
     Erratum(
         "E12",
-        "title, §2, 表 3–7",
+        "title, §2, 表 3–7, 図 1–7",
         "サンプルング周期",
-        "サンプリング周期; 制御偏差 $e(kT)$; ディジタル",
+        "サンプリング周期 (for サンプルング周期 and サンプル周期); 制御偏差 $e(kT)$; ディジタル",
         "Table 5.4",
         "typo",
     ),
@@ -271,6 +271,15 @@ ERRATA = (
         "one 考察 section; cite [1], [2] in the text",
         "Table 5.7",
         "omission",
+    ),
+    Erratum(
+        "E18",
+        "§2, the hold",
+        "離散時間信号を連続時間信号に変換するサンプラと零次ホールド",
+        "a sampler turns a continuous signal into samples; the D/A converter with the "
+        "zero-order hold turns samples into a held signal (report eq. (1))",
+        "report eq. (1)",
+        "wrong claim",
     ),
 )
 

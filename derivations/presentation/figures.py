@@ -149,7 +149,10 @@ def explorer_figure(gain: float, period: float, delay: int = 1, samples: int = 4
     The ideal loop of the report with ``d`` samples of delay: left, its
     poles (:func:`~derivations.servo_loop.ideal_loop.loop_poles`) in the z-plane;
     right, ``θ(kT)/θ_d`` by the loop's own recursion, drawn as samples
-    against time in seconds.  The view of the interactive explorer.
+    (markers) against time in seconds, joined by the angle between the
+    samples: under a held voltage the integrator's angle ramps, so θ(t) is
+    exactly the straight line from sample to sample (never a staircase).
+    The view of the interactive explorer.
 
     Parameters
     ----------
@@ -194,7 +197,9 @@ def explorer_grid_figure(delay: int, gains=None, samples: int = 30) -> Figure:
 
     One column per ``x = gT`` (default :func:`explorer_grid_gains`): top,
     the poles of ``z^d (z - 1) + x`` and the unit circle; bottom, the step
-    response ``θ(k)/θ_d`` against the sample number k.  In samples the
+    response ``θ(k)/θ_d`` against the sample number k (markers; the line
+    between them is the continuous angle, which ramps under the held
+    voltage).  In samples the
     response depends on gT alone, so the grid holds for every T.  Drawn
     where no kernel runs the sliders (GitHub, the site, the PDF handouts).
     Pole location against transient response as in Ogata, *Discrete-Time
@@ -247,18 +252,19 @@ def _explorer_figure(gain, period, delay, samples):
     _draw_poles(ax_z, poles, max(1.25, radius * 1.1))
     ax_z.set_xlabel(RE_Z_LABEL)
     ax_z.set_ylabel(IM_Z_LABEL)
-    ax_z.set_title(f"極 poles, max |z| = {radius:.3f}", fontsize=10)
+    ax_z.set_title(f"poles, max |z| = {radius:.3f}", fontsize=10)
     stable = x < bound
     color = "C0" if stable else "C3"
     k = np.arange(samples + 1)
     y = ideal_step(x, samples, delay)
-    ax_y.step(k * period, np.clip(y, -3, 5), where="post", color=color)
-    ax_y.plot(k * period, np.clip(y, -3, 5), ".", color=color, ms=4)
+    # theta(t) ramps linearly between samples (1/s under a held voltage): a line, not steps
+    ax_y.plot(k * period, np.clip(y, -3, 5), "-", color=color, lw=1)
+    ax_y.plot(k * period, np.clip(y, -3, 5), "o", color=color, ms=3)
     ax_y.axhline(1, color="0.5", lw=0.8, ls=":")
     ax_y.set_ylim(-0.5 if y.min() > -0.5 else -3.2, 2.2 if y.max() < 2.2 else 5.2)
     ax_y.set_xlabel(TIME_LABEL)
     ax_y.set_ylabel(RATIO_LABEL)
-    verdict = "stable 安定" if stable else "unstable 不安定"
+    verdict = "stable" if stable else "unstable"
     ax_y.set_title(
         f"g = {gain:g} s$^{{-1}}$, T = {period:g} s, d = {delay}: gT = {x:.3g}, "
         f"bound {bound:.3g} — {verdict}",
@@ -283,27 +289,30 @@ def _explorer_grid_figure(delay, gains, samples):
     k = np.arange(samples + 1)
     for x, p, ax_z, ax_y in zip(xs, poles, axes[0], axes[1], strict=True):
         radius = _draw_poles(ax_z, p, lim, ms=7)
-        ax_z.set_xlabel(RE_Z_LABEL, fontsize=8)
-        ax_z.set_ylabel(IM_Z_LABEL, fontsize=8)
+        ax_z.set_xlabel(RE_Z_LABEL, fontsize=9)
+        if ax_z is axes[0][0]:
+            ax_z.set_ylabel(IM_Z_LABEL, fontsize=9)
         stable = x < bound
         ax_z.set_title(
-            f"gT = {x:g}\nmax |z| = {radius:.2f}, {'安定' if stable else '不安定'}",
-            fontsize=9,
+            f"gT = {x:g}\nmax |z| = {radius:.2f}, {'stable' if stable else 'unstable'}",
+            fontsize=10,
             color="black" if stable else "C3",
         )
         y = ideal_step(x, samples, delay)
         color = "C0" if stable else "C3"
-        ax_y.step(k, y, where="post", color=color, lw=1)
-        ax_y.plot(k, y, ".", color=color, ms=3)
+        ax_y.plot(k, y, "-", color=color, lw=0.8)  # the angle ramps between samples
+        ax_y.plot(k, y, "o", color=color, ms=2.5)
         ax_y.axhline(1, color="0.5", lw=0.8, ls=":")
         ax_y.set_ylim(-0.7, 2.7)
-        ax_y.set_xlabel(SAMPLE_LABEL, fontsize=8)
-        ax_y.set_ylabel(RATIO_LABEL, fontsize=8)
+        ax_y.set_xlabel(SAMPLE_LABEL, fontsize=9)
+        if ax_y is axes[1][0]:
+            ax_y.set_ylabel(RATIO_LABEL, fontsize=9)
         ax_y.grid(alpha=0.3)
         for ax in (ax_z, ax_y):
-            ax.tick_params(labelsize=7)
+            ax.tick_params(labelsize=9)
+            ax.locator_params(nbins=4)
     fig.suptitle(
-        f"d = {delay}: 安定 stable for gT < 2 sin(π/{2 * (2 * delay + 1)}) = {bound:.3g}",
+        f"d = {delay}: stable for gT < 2 sin(π/{2 * (2 * delay + 1)}) = {bound:.3g}",
         fontsize=11,
     )
     return fig

@@ -265,12 +265,37 @@ def _variants_in(text: str) -> list[str]:
     return [f"{v} instead of {t.japanese}" for t in GLOSSARY for v in t.variants if v in text]
 
 
+def _editions(path: Path):
+    return [STUDENT, WITH_SOLUTIONS] if path.stem.endswith("_exercises") else [STUDENT]
+
+
 def test_japanese_handouts_use_the_glossary_terms():
     found = []
     for path in NOTEBOOKS:
-        for _, text in visible_text(printable(path, "ja")):
-            found += [f"{path.stem}: {v}" for v in _variants_in(text)]
+        for edition in _editions(path):
+            for _, text in visible_text(printable(path, "ja", edition)):
+                found += [f"{path.stem}: {v}" for v in _variants_in(text)]
     assert sorted(set(found)) == []
+
+
+def test_every_glossary_term_is_used_in_the_japanese_text_of_its_chapter():
+    """A term the glossary lists is one the reader meets: in its chapter's Japanese edition."""
+    by_number = {int(p.stem[:2]): p for p in NOTEBOOKS}
+    missing = []
+    for term in GLOSSARY:
+        path = by_number.get(term.notebook)
+        assert path is not None, f"{term.japanese}: no chapter {term.notebook}"
+        text = "\n".join(t for _, t in visible_text(printable(path, "ja")))
+        if term.japanese not in text:
+            missing.append(f"{term.japanese} (chapter {term.notebook})")
+    assert missing == []
+
+
+def test_glossary_variants_are_not_the_terms_themselves():
+    """A variant that contains its own term would flag every use of the term."""
+    for term in GLOSSARY:
+        assert all(term.japanese not in v for v in term.variants), term.japanese
+        assert len(set(term.variants)) == len(term.variants), term.japanese
 
 
 def test_analyser_catalog_uses_the_glossary_terms():
