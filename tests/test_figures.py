@@ -184,10 +184,17 @@ def test_explorer_stores_its_static_views():
         if "image/png" in out.get("data", {})
     ]
     assert len(shown) >= 4
-    grid = [c for c in cells if "explorer_grid_figure(d_)" in "".join(c["source"])]
-    assert len(grid) == 1 and "range(4)" in "".join(grid[0]["source"])
-    plain = ["".join(o["data"]["text/plain"]) for o in grid[0]["outputs"] if "data" in o]
-    assert plain == ["<Figure size 900x430 with 10 Axes>"] * 4  # one grid per d = 0..3
+    # one grid per d = 0..3, each in its own cell followed by its caption (Figure 6.1-6.4)
+    for d in range(4):
+        (i,) = [
+            i for i, c in enumerate(cells) if f"explorer_grid_figure({d})" in "".join(c["source"])
+        ]
+        plain = ["".join(o["data"]["text/plain"]) for o in cells[i]["outputs"] if "data" in o]
+        assert plain == ["<Figure size 900x430 with 10 Axes>"]
+        caption = "".join(cells[i + 1]["source"])
+        assert cells[i + 1]["cell_type"] == "markdown" and caption.startswith(
+            f"**Figure 6.{d + 1}** — "
+        )
     last = cells[-1]
     assert last["cell_type"] == "markdown" and "まとめ" in "".join(last["source"])
 

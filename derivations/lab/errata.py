@@ -278,7 +278,7 @@ ERRATA = (
         "離散時間信号を連続時間信号に変換するサンプラと零次ホールド",
         "a sampler turns a continuous signal into samples; the D/A converter with the "
         "zero-order hold turns samples into a held signal (report eq. (1))",
-        "report eq. (1)",
+        "Table 5.8",
         "wrong claim",
     ),
 )

@@ -290,8 +290,7 @@ def _explorer_grid_figure(delay, gains, samples):
     for x, p, ax_z, ax_y in zip(xs, poles, axes[0], axes[1], strict=True):
         radius = _draw_poles(ax_z, p, lim, ms=7)
         ax_z.set_xlabel(RE_Z_LABEL, fontsize=9)
-        if ax_z is axes[0][0]:
-            ax_z.set_ylabel(IM_Z_LABEL, fontsize=9)
+        ax_z.set_ylabel(IM_Z_LABEL, fontsize=9)
         stable = x < bound
         ax_z.set_title(
             f"gT = {x:g}\nmax |z| = {radius:.2f}, {'stable' if stable else 'unstable'}",
@@ -305,8 +304,7 @@ def _explorer_grid_figure(delay, gains, samples):
         ax_y.axhline(1, color="0.5", lw=0.8, ls=":")
         ax_y.set_ylim(-0.7, 2.7)
         ax_y.set_xlabel(SAMPLE_LABEL, fontsize=9)
-        if ax_y is axes[1][0]:
-            ax_y.set_ylabel(RATIO_LABEL, fontsize=9)
+        ax_y.set_ylabel(RATIO_LABEL, fontsize=9)
         ax_y.grid(alpha=0.3)
         for ax in (ax_z, ax_y):
             ax.tick_params(labelsize=9)

@@ -214,7 +214,7 @@ GLOSSARY = (
     Term("記述関数", "きじゅつかんすう", "describing function", "", 4),
     Term("リミットサイクル", "", "limit cycle", "", 4, variants=("リミット・サイクル",)),
     Term("実効ループゲイン", "じっこうループゲイン", "effective loop gain", "g K_c K_m", 4),
-    Term("サンプラ", "", "sampler", "", 5, variants=("サンプラー", "標本化器")),
+    Term("サンプラ", "", "sampler", "", 5, variants=("標本化器",)),
     Term("漸近安定", "ぜんきんあんてい", "asymptotically stable", "", 5),
     Term("極配置", "きょくはいち", "pole placement", "", 5),
     Term("時定数", "じていすう", "time constant", "\\tau", 7, variants=("時間定数",)),
