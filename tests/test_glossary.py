@@ -5,7 +5,7 @@ from pathlib import Path
 
 import pytest
 
-from derivations.presentation.glossary import GLOSSARY, glossary_markdown
+from derivations.presentation.glossary import GLOSSARY, glossary_by_chapter, glossary_markdown
 
 NOTEBOOKS = Path(__file__).resolve().parents[1] / "notebooks"
 
@@ -47,4 +47,8 @@ def test_terms_are_unique_and_complete():
 def test_the_glossary_notebook_shows_the_table():
     nb = json.loads((NOTEBOOKS / "13_glossary.ipynb").read_text(encoding="utf-8"))
     shown = "".join(nb["cells"][1]["outputs"][0]["data"]["text/markdown"])
-    assert shown == glossary_markdown()
+    assert shown == glossary_by_chapter()
+    # every term once, in the glossary's order, in tables of one chapter each
+    rows = [line for line in shown.splitlines() if line.startswith("| ") and "用語" not in line]
+    assert [r.split(" | ")[0][2:] for r in rows] == [t.japanese for t in GLOSSARY]
+    assert glossary_markdown().count("\n") == len(GLOSSARY) + 1

@@ -18,7 +18,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-__all__ = ["Term", "GLOSSARY", "glossary_markdown"]
+__all__ = ["Term", "GLOSSARY", "glossary_markdown", "glossary_by_chapter"]
 
 
 @dataclass(frozen=True)
@@ -240,3 +240,21 @@ def glossary_markdown(terms=GLOSSARY) -> str:
         symbol = f"${t.symbol}$" if t.symbol else ""
         rows.append(f"| {t.japanese} | {t.reading} | {t.english} | {symbol} | {t.notebook} |")
     return "\n".join(rows)
+
+
+def glossary_by_chapter(terms=GLOSSARY) -> str:
+    """The glossary as one Markdown table per defining chapter, each headed **Chapter N**.
+
+    Tables of a page or less each, so that the handout can break the page
+    between two chapters instead of moving one long table, whole, to the
+    next page.
+
+    >>> print(glossary_by_chapter(GLOSSARY[:2]).splitlines()[0])
+    **Chapter 1**
+    """
+    chapters: dict[int, list[Term]] = {}
+    for t in terms:
+        chapters.setdefault(t.notebook, []).append(t)
+    return "\n\n".join(
+        f"**Chapter {n}**\n\n{glossary_markdown(group)}" for n, group in chapters.items()
+    )
