@@ -243,18 +243,18 @@ def glossary_markdown(terms=GLOSSARY) -> str:
 
 
 def glossary_by_chapter(terms=GLOSSARY) -> str:
-    """The glossary as one Markdown table per defining chapter, each headed **Chapter N**.
+    """The glossary as one Markdown table per defining chapter, each under a heading "Chapter N".
 
     Tables of a page or less each, so that the handout can break the page
     between two chapters instead of moving one long table, whole, to the
     next page.
 
     >>> print(glossary_by_chapter(GLOSSARY[:2]).splitlines()[0])
-    **Chapter 1**
+    ### Chapter 1
     """
     chapters: dict[int, list[Term]] = {}
     for t in terms:
         chapters.setdefault(t.notebook, []).append(t)
     return "\n\n".join(
-        f"**Chapter {n}**\n\n{glossary_markdown(group)}" for n, group in chapters.items()
+        f"### Chapter {n}\n\n{glossary_markdown(group)}" for n, group in chapters.items()
     )
