@@ -17,10 +17,11 @@ def test_jury_table_of_the_averaging_loop_with_delay():
     P = z**3 - z**2 + x / 2 * z + x / 2
     rows = _rows(jury_table_markdown(P, z))
     # rows 1, 2: the coefficients from z^0 up, and reversed; rows 3, 4: b_k, one entry fewer
-    assert rows[0] == ["1", r"$\frac{x}{2}$", r"$\frac{x}{2}$", "$-1$", "$1$"]
-    assert rows[1] == ["2", "$1$", "$-1$", r"$\frac{x}{2}$", r"$\frac{x}{2}$"]
+    assert rows[0] == ["1", "$x / 2$", "$x / 2$", "$-1$", "$1$"]
+    assert rows[1] == ["2", "$1$", "$-1$", "$x / 2$", "$x / 2$"]
     b0, b2 = x**2 / 4 - 1, -x  # b_0 = a_0^2 - 1, b_2 = a_0 a_2 - a_1 (exercise 12.5)
-    assert rows[2][1] == f"${sp.latex(sp.factor(b0))}$" and rows[2][3] == f"${sp.latex(b2)}$"
+    assert rows[2][1] == f"${sp.latex(sp.factor(b0), fold_short_frac=True)}$"
+    assert rows[2][3] == f"${sp.latex(b2)}$"
     assert rows[2][4] == "" and len(rows) == 4
     # the table's last condition |b_0| > |b_2| is the one that sets the bound 2 sqrt 2 - 2
     assert stable_interval(P, z, x).sup == 2 * sp.sqrt(2) - 2
@@ -36,5 +37,5 @@ def test_routh_array_rows_match_the_library():
     Q = 2 * w**2 + (2 - x) * w + x
     rows = _rows(routh_array_markdown(Q, w))
     assert [r[0] for r in rows] == ["$w^{2}$", "$w^{1}$", "$w^{0}$"]
-    assert rows[1][1] == f"${sp.latex(sp.factor(2 - x))}$"
+    assert rows[1][1] == f"${sp.latex(sp.factor(2 - x), fold_short_frac=True)}$"
     assert len(rows) == len(routh_array(Q, w))

@@ -32,7 +32,9 @@ __all__ = ["jury_table_markdown", "routh_array_markdown"]
 
 
 def _tex(entry) -> str:
-    return f"${sp.latex(sp.factor(entry))}$"
+    entry = sp.factor(entry)
+    # x/2 on one line (small type in a table); a plain number keeps its fraction bar
+    return f"${sp.latex(entry, fold_short_frac=not entry.is_number)}$"
 
 
 def jury_table_markdown(poly: sp.Expr, z: sp.Symbol) -> str:
