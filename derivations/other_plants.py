@@ -47,7 +47,7 @@ import numpy as np
 import sympy as sp
 
 from . import _checks
-from .errors import InvalidArgumentError
+from .errors import InvalidArgumentError, InvalidTypeError
 
 __all__ = [
     "largest_pole_modulus",
@@ -65,7 +65,7 @@ __all__ = [
 ]
 
 
-def largest_pole_modulus(coefficients: Sequence[float]) -> float:
+def largest_pole_modulus(coefficients: Sequence[float] | np.ndarray) -> float:
     """The largest modulus of the roots of a polynomial, by numpy's companion matrix.
 
     Parameters
@@ -204,7 +204,9 @@ def has_square_root(expr: sp.Expr) -> bool:
     >>> has_square_root(1 + sp.sqrt(x)), has_square_root(x**2)
     (True, False)
     """
-    return any(p.exp == sp.Rational(1, 2) for p in sp.sympify(expr).atoms(sp.Pow))
+    if not isinstance(expr, sp.Basic):
+        raise InvalidTypeError(f"expr must be a sympy expression, got {type(expr).__name__}")
+    return any(p.exp == sp.Rational(1, 2) for p in expr.atoms(sp.Pow))
 
 
 def _min_terms(bound: sp.Expr) -> tuple:
