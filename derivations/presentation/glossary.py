@@ -18,7 +18,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-__all__ = ["Term", "GLOSSARY", "glossary_markdown"]
+__all__ = ["Term", "GLOSSARY", "glossary_markdown", "glossary_by_chapter"]
 
 
 @dataclass(frozen=True)
@@ -214,7 +214,19 @@ GLOSSARY = (
     Term("記述関数", "きじゅつかんすう", "describing function", "", 4),
     Term("リミットサイクル", "", "limit cycle", "", 4, variants=("リミット・サイクル",)),
     Term("実効ループゲイン", "じっこうループゲイン", "effective loop gain", "g K_c K_m", 4),
+    Term("サンプラ", "", "sampler", "", 5, variants=("標本化器",)),
+    Term("漸近安定", "ぜんきんあんてい", "asymptotically stable", "", 5),
+    Term("極配置", "きょくはいち", "pole placement", "", 5),
     Term("時定数", "じていすう", "time constant", "\\tau", 7, variants=("時間定数",)),
+    Term(
+        "限界ゲイン",
+        "げんかいゲイン",
+        "critical gain (largest stable gain)",
+        "K_{\\max}",
+        7,
+        variants=("臨界ゲイン", "最大安定ゲイン"),
+    ),
+    Term("むだ時間", "むだじかん", "dead time", "L", 7, variants=("無駄時間", "デッドタイム")),
     # chapter 8
     Term(
         "分岐点",
@@ -368,7 +380,6 @@ GLOSSARY = (
         variants=("位相進み補償",),
     ),
     Term("デッドビート制御", "", "deadbeat control", "", 11, variants=("有限整定制御",)),
-    Term("極配置", "きょくはいち", "pole placement", "", 11),
     Term("タスティン変換", "タスティンへんかん", "Tustin's method", "s = 2(z-1)/(T(z+1))", 11),
     Term("整合z変換", "せいごうゼットへんかん", "matched pole-zero mapping", "z = e^{sT}", 11),
     Term("一次ホールド", "いちじホールド", "first-order hold", "", 11, variants=("1次ホールド",)),
@@ -386,3 +397,21 @@ def glossary_markdown(terms=GLOSSARY) -> str:
         symbol = f"${t.symbol}$" if t.symbol else ""
         rows.append(f"| {t.japanese} | {t.reading} | {t.english} | {symbol} | {t.notebook} |")
     return "\n".join(rows)
+
+
+def glossary_by_chapter(terms=GLOSSARY) -> str:
+    """The glossary as one Markdown table per defining chapter, each under a heading "Chapter N".
+
+    Tables of a page or less each, so that the handout can break the page
+    between two chapters instead of moving one long table, whole, to the
+    next page.
+
+    >>> print(glossary_by_chapter(GLOSSARY[:2]).splitlines()[0])
+    ### Chapter 1
+    """
+    chapters: dict[int, list[Term]] = {}
+    for t in terms:
+        chapters.setdefault(t.notebook, []).append(t)
+    return "\n\n".join(
+        f"### Chapter {n}\n\n{glossary_markdown(group)}" for n, group in chapters.items()
+    )
