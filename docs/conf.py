@@ -24,6 +24,9 @@ extensions = [
 nb_execution_mode = "off"  # the notebooks' stored outputs, as nbval keeps them
 nb_output_stderr = "remove"
 nb_merge_streams = True
+# Markdown outputs (generated prose, tables) read as MyST, so their tables and
+# $...$ math render; CommonMark, the default, leaves both as raw text.
+nb_render_markdown_format = "myst"
 myst_enable_extensions = ["dollarmath", "amsmath"]
 source_suffix = {".rst": "restructuredtext", ".md": "myst-nb", ".ipynb": "myst-nb"}
 exclude_patterns = ["_build", "**.ipynb_checkpoints", "notebooks/README.md"]

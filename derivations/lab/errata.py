@@ -69,7 +69,7 @@ _IGNORED = re.compile(r"[\s$]+")
 def normalise(text: str) -> str:
     """``text`` without white space and ``$``: how a quotation is matched.
 
-    The transcription spaces its inline math (`` $T$  を``) and sets display
+    The transcription spaces its inline math (``" $T$  を"``) and sets display
     math on lines of its own; a quotation copied into Markdown need not.
 
     >>> normalise(" $T$  をサンプリング周期とし")
