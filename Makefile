@@ -1,7 +1,10 @@
 # servo-z: the two commands of the README.
 #   make handouts   -- the main job: PDF handouts in build/handouts/ (sets up .venv on first use)
-#   make test       -- every test, lint included (sets up .venv on first use; what CI runs)
+#   make test       -- every test, lint included (sets up .venv on first use; what CI runs):
+#                      make test-main, then make test-min
 # and, for developers:
+#   make test-main  -- every test of the main suite in .venv/ (not the minimum-versions job);
+#                      installs Debian's chromium for the browser tests where apt-get can
 #   make check      -- the fast loop: lint + every test not marked slow (no notebooks, PDFs, site, wheel)
 #   make lint       -- ruff check + ruff format --check + mypy (the public signatures)
 #   make format     -- ruff format + ruff check --fix
@@ -19,7 +22,7 @@ PY     := $(VENV)/bin/python
 STAMP  := $(VENV)/.installed
 PYTEST := $(PY) -m pytest -q -n 2 --dist loadscope
 
-.PHONY: handouts test check lint format notebooks translations docs bench clean test-min test-pythons
+.PHONY: handouts test test-main check lint format notebooks translations docs bench clean test-min test-pythons
 
 # (Re)install when the pins or the package metadata change.
 $(STAMP): environment.txt pyproject.toml
@@ -33,7 +36,11 @@ $(STAMP): environment.txt pyproject.toml
 handouts: $(STAMP)
 	$(PY) -m tools.handouts
 
-test: lint
+test: test-main
+	@$(MAKE) --no-print-directory test-min
+
+test-main: lint
+	$(PY) -m tools.browser install
 	$(PYTEST)
 
 check: lint

@@ -107,7 +107,8 @@ def test_wheel_contents(wheel):
     assert "Name: servo-z" in text and (
         "License-Expression: BSD-3-Clause AND LicenseRef-servo-z-lab-report" in text
     )
-    assert "Project-URL: Repository, https://github.com/servo-z/servo-z" in text
+    # no public repository yet: no Project-URL rather than a made-up one
+    assert "Project-URL" not in text and "github.com/servo-z" not in text
     assert "Classifier: Programming Language :: Python :: 3.13" in text
     assert "Requires-Dist: sympy>=1.13.3" in text
     report = zipfile.ZipFile(wheel).read("derivations/lab/data/report_2016.txt").decode()

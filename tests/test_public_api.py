@@ -93,10 +93,24 @@ def test_metadata_for_the_package_index():
     import re
 
     meta = tomllib.loads((ROOT / "pyproject.toml").read_text())["project"]
-    assert set(meta["urls"]) == {"Homepage", "Repository", "Documentation", "Changelog", "Issues"}
-    repository = meta["urls"]["Repository"]
-    assert f'repository-code: "{repository}"' in (ROOT / "CITATION.cff").read_text()
-    assert all(url.startswith(repository) for url in meta["urls"].values())
+    citation = (ROOT / "CITATION.cff").read_text()
+    # no public repository yet: no Project-URLs, rather than a placeholder address;
+    # once there is one, pyproject's URLs and CITATION.cff name the same repository
+    urls = meta.get("urls", {})
+    if urls:
+        assert set(urls) == {"Homepage", "Repository", "Documentation", "Changelog", "Issues"}
+        assert f'repository-code: "{urls["Repository"]}"' in citation
+        assert all(url.startswith(urls["Repository"]) for url in urls.values())
+    else:
+        assert "repository-code:" not in citation and "\nurl:" not in citation
+    tracked = subprocess.run(
+        ["git", "ls-files"], cwd=ROOT, capture_output=True, text=True
+    ).stdout.split()
+    placeholder = "github.com/" + "servo-z/servo-z"  # the address once made up for it
+    for name in tracked:
+        path = ROOT / name
+        if path.suffix in {".md", ".toml", ".cff", ".py", ".rst", ".txt"} and path.is_file():
+            assert placeholder not in path.read_text(encoding="utf-8", errors="replace"), name
     for version in ("3.11", "3.12", "3.13"):
         assert f"Programming Language :: Python :: {version}" in meta["classifiers"]
     # the index shows README.md without the repository: every link must be absolute

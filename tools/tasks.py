@@ -1,7 +1,8 @@
 """The Makefile's tasks without make (Windows, or any machine without make).
 
     python -m tools.tasks handouts      # make handouts
-    python -m tools.tasks test          # make test
+    python -m tools.tasks test          # make test: test-main, then test-min
+    python -m tools.tasks test-main     # make test-main: the main suite only
     python -m tools.tasks check         # make check (the fast loop)
     python -m tools.tasks lint | format | notebooks | translations | docs
     python -m tools.tasks test-min      # make test-min: the oldest supported dependencies
@@ -124,9 +125,18 @@ def fmt() -> None:
     run([py, "-m", "ruff", "check", "--fix", "."])
 
 
-def test() -> None:
+def test_main() -> None:
+    """make test-main: lint, the browser's packages where apt-get can, every test in .venv/."""
     lint()
-    run([venv_python(VENV), *PYTEST])
+    py = venv_python(VENV)
+    run([py, "-m", "tools.browser", "install"])
+    run([py, *PYTEST])
+
+
+def test() -> None:
+    """make test: the main suite, then the minimum-versions job."""
+    test_main()
+    test_min()
 
 
 def check() -> None:
@@ -211,6 +221,7 @@ def test_pythons(specs: list[str]) -> None:
 TASKS = {
     "handouts": handouts,
     "test": test,
+    "test-main": test_main,
     "check": check,
     "lint": lint,
     "format": fmt,

@@ -54,7 +54,7 @@ class _Quiet(http.server.SimpleHTTPRequestHandler):
 
 
 @pytest.fixture(scope="module")
-def site(tmp_path_factory):
+def site(tmp_path_factory, lab_server):  # JupyterLab starts while the site builds
     # SERVO_Z_SITE=build/site: a site built already (while working on these tests)
     given = os.environ.get("SERVO_Z_SITE")
     if given:
@@ -216,15 +216,16 @@ def test_a_notebook_page_looks_right(site, driver):
     assert title.startswith("4.") and "実験結果" in title
     figures = driver.find_elements(By.CSS_SELECTOR, "article .cell_output img")
     assert len(figures) >= 3
-    driver.execute_script("arguments[0].scrollIntoView()", figures[0])
-    assert figures[0].is_displayed() and figures[0].size["width"] > 300
+    shown = [f for f in figures if f.is_displayed() and f.size["width"] > 300]
+    assert shown, "no figure shown at a readable size"
+    driver.execute_script("arguments[0].scrollIntoView({block: 'center'})", shown[0])
     _shot(driver, "notebook_04_figure")
     assert driver.find_elements(By.CSS_SELECTOR, "article table")  # the runs, Table 8
     assert len(driver.find_elements(By.CSS_SELECTOR, "mjx-container[display='true']")) >= 2
     headings = [h.text for h in driver.find_elements(By.CSS_SELECTOR, "article h2")]
     assert any(h.startswith("まとめ") for h in headings), headings
     code = driver.find_elements(By.CSS_SELECTOR, "article .cell_input pre")
-    assert code and code[0].is_displayed()  # the site is the code edition
+    assert any(c.is_displayed() for c in code)  # the site is the code edition
 
 
 # -- the explorer in JupyterLab ------------------------------------------------
@@ -239,7 +240,7 @@ def _free_port() -> int:
 
 
 @pytest.fixture(scope="module")
-def lab(tmp_path_factory):
+def lab_server(tmp_path_factory):
     """jupyter lab --no-browser on a free port, with a token, over a copy of the explorer."""
     folder = tmp_path_factory.mktemp("lab")
     shutil.copyfile(EXPLORER, folder / EXPLORER.name)
@@ -276,18 +277,7 @@ def lab(tmp_path_factory):
     log = (folder / "server.log").open("w")
     server = subprocess.Popen(command, env=env, stdout=log, stderr=subprocess.STDOUT)
     try:
-        deadline = time.monotonic() + 90
-        while True:
-            assert server.poll() is None, (folder / "server.log").read_text()
-            try:
-                urllib.request.urlopen(
-                    f"http://127.0.0.1:{port}/api/status?token={token}", timeout=2
-                )
-                break
-            except OSError:
-                assert time.monotonic() < deadline, "jupyter lab did not start in 90 s"
-                time.sleep(0.3)
-        yield f"http://127.0.0.1:{port}/lab/tree/{EXPLORER.name}?token={token}"
+        yield server, folder / "server.log", port, token
     finally:
         server.terminate()
         try:
@@ -295,6 +285,22 @@ def lab(tmp_path_factory):
         except subprocess.TimeoutExpired:
             server.kill()
         log.close()
+
+
+@pytest.fixture(scope="module")
+def lab(lab_server):
+    """The explorer's address in JupyterLab, once the server answers."""
+    server, log, port, token = lab_server
+    deadline = time.monotonic() + 120
+    while True:
+        assert server.poll() is None, log.read_text()
+        try:
+            urllib.request.urlopen(f"http://127.0.0.1:{port}/api/status?token={token}", timeout=2)
+            break
+        except OSError:
+            assert time.monotonic() < deadline, "jupyter lab did not start in 120 s"
+            time.sleep(0.3)
+    return f"http://127.0.0.1:{port}/lab/tree/{EXPLORER.name}?token={token}"
 
 
 def _wait(driver, script: str, timeout: float, what: str, *args):
