@@ -205,7 +205,7 @@ def test_the_api_page_looks_right(site, driver):
     assert len(links) > 10
     nav = driver.find_element(By.CSS_SELECTOR, ".sidebar-tree").text
     assert "The command line" in nav and "Presentation" in nav
-    driver.execute_script("arguments[0].scrollIntoView()", entry)
+    driver.execute_script("arguments[0].scrollIntoView({behavior: 'instant'})", entry)
     _shot(driver, "api_closed_loop")
 
 
@@ -218,7 +218,9 @@ def test_a_notebook_page_looks_right(site, driver):
     assert len(figures) >= 3
     shown = [f for f in figures if f.is_displayed() and f.size["width"] > 300]
     assert shown, "no figure shown at a readable size"
-    driver.execute_script("arguments[0].scrollIntoView({block: 'center'})", shown[0])
+    driver.execute_script(
+        "arguments[0].scrollIntoView({block: 'center', behavior: 'instant'})", shown[0]
+    )
     _shot(driver, "notebook_04_figure")
     assert driver.find_elements(By.CSS_SELECTOR, "article table")  # the runs, Table 8
     assert len(driver.find_elements(By.CSS_SELECTOR, "mjx-container[display='true']")) >= 2
