@@ -140,7 +140,7 @@ def test_help_has_examples(capsys, monkeypatch, lang):
 
 @pytest.mark.parametrize("lang", ["en", "ja"])
 def test_json_output_follows_the_schema(capsys, lang):
-    code, out, err = _run(["--no-figures", "--format", "json", "--lang", lang], capsys)
+    code, out, err = _run(["--no-figures", "--format", "json", "--lang", lang, "-q"], capsys)
     assert code == 0 and err == ""
     document = json.loads(out)
     _validate(document)
