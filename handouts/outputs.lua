@@ -239,11 +239,22 @@ end
 
 -- A Markdown cell that opens with a heading containing "まとめ" is the
 -- notebook's summary: typeset as one box, never split across pages.  A
--- cell whose last paragraph ends with a colon introduces what follows (a
+-- cell whose last paragraph ends with a colon (: or ：) introduces what follows (a
 -- figure, a table, an output): that paragraph is kept on the page of the
 -- next block (Typst's sticky blocks).
 local SUMMARY_BOX =
   "#block(breakable: false, width: 100%, fill: luma(244), inset: (x: 8pt, y: 6pt), radius: 3pt)["
+
+local function has_image(div)
+  local found = false
+  pandoc.walk_block(pandoc.Div(div.content), {
+    Image = function(img)
+      found = true
+      return nil
+    end,
+  })
+  return found
+end
 
 local function layout_markdown_cell(div)
   local first = div.content[1]
@@ -251,7 +262,8 @@ local function layout_markdown_cell(div)
     return { pandoc.RawBlock("typst", SUMMARY_BOX), div, pandoc.RawBlock("typst", "]") }
   end
   local last = div.content[#div.content]
-  if last and last.t == "Para" and pandoc.utils.stringify(last):match(":%s*$") then
+  local text = last and last.t == "Para" and pandoc.utils.stringify(last) or ""
+  if text:match(":%s*$") or text:match("：%s*$") then
     div.content[#div.content] = pandoc.Div({
       pandoc.RawBlock("typst", "#block(sticky: true)["),
       last,
@@ -284,7 +296,9 @@ function Div(div)
       div.content = kept
     end
     if #div.content > 0 and estimated_lines(div.content) <= PAGE_LINES then
-      return { pandoc.RawBlock("typst", "#block(breakable: false)["), div, pandoc.RawBlock("typst", "]") }
+      -- a figure is kept on the page of its caption (the Markdown cell after it)
+      local open = has_image(div) and "#block(breakable: false, sticky: true)[" or "#block(breakable: false)["
+      return { pandoc.RawBlock("typst", open), div, pandoc.RawBlock("typst", "]") }
     end
     return div
   end
