@@ -377,9 +377,13 @@ def _load_all(args, paths: list[Path], out: Path) -> tuple[list, int]:
 def _stage(plan: _Plan) -> None:
     """The typesetting folders with their style file; the kernels told where the catalogs are."""
     if plan.catalogs:  # the kernels draw each figure a second time, in Japanese
-        os.environ[CATALOGS_VARIABLE] = os.pathsep.join(
-            str(p) for p in sorted((plan.args.locale / "ja").glob("*.po"))
+        # later catalogs win: the shared ones (handout frame, glossary, whose English names
+        # translate to themselves) first, so that a chapter's own figure texts are never overridden
+        shared = ("_handouts.po", "13_glossary.po")
+        catalogs = sorted(
+            (plan.args.locale / "ja").glob("*.po"), key=lambda p: (p.name not in shared, p.name)
         )
+        os.environ[CATALOGS_VARIABLE] = os.pathsep.join(str(p) for p in catalogs)
     for lang in plan.langs:
         for edition in (*EDITIONS, WITH_SOLUTIONS):
             folder = _typ_folder(plan.typ_dir, lang, edition)
