@@ -301,7 +301,7 @@ GLOSSARY = (
         "position error constant",
         "K_p",
         9,
-        variants=("定常位置偏差定数", "位置誤差定数"),
+        variants=("位置誤差定数",),
     ),
     Term(
         "速度偏差定数",
@@ -309,7 +309,7 @@ GLOSSARY = (
         "velocity error constant",
         "K_v",
         9,
-        variants=("定常速度偏差定数", "速度誤差定数"),
+        variants=("速度誤差定数",),
     ),
     Term(
         "加速度偏差定数",
@@ -317,7 +317,7 @@ GLOSSARY = (
         "acceleration error constant",
         "K_a",
         9,
-        variants=("定常加速度偏差定数", "加速度誤差定数"),
+        variants=("加速度誤差定数",),
     ),
     Term(
         "ランプ入力",
@@ -377,7 +377,6 @@ GLOSSARY = (
         "lead compensation",
         "k (s+a)/(s+b)",
         11,
-        variants=("位相進み補償",),
     ),
     Term("デッドビート制御", "", "deadbeat control", "", 11, variants=("有限整定制御",)),
     Term("タスティン変換", "タスティンへんかん", "Tustin's method", "s = 2(z-1)/(T(z+1))", 11),
@@ -388,30 +387,40 @@ GLOSSARY = (
 
 
 def glossary_markdown(terms=GLOSSARY) -> str:
-    """The glossary as a Markdown table: term, reading, English, symbol, defining chapter."""
+    """The glossary as a Markdown table: term, reading, English, symbol, defining chapter.
+
+    A ``|`` in a symbol (``|z| = 1``) is written ``\\vert`` so that it does not
+    split the table's cell.
+    """
     rows = [
         "| 用語 | 読み | English | symbol | chapter |",
         "|---|---|---|---|---|",
     ]
     for t in terms:
-        symbol = f"${t.symbol}$" if t.symbol else ""
+        symbol = "$" + t.symbol.replace("|", "\\vert ") + "$" if t.symbol else ""
         rows.append(f"| {t.japanese} | {t.reading} | {t.english} | {symbol} | {t.notebook} |")
     return "\n".join(rows)
 
 
-def glossary_by_chapter(terms=GLOSSARY) -> str:
+def glossary_by_chapter(terms=GLOSSARY, chapter: int = 13) -> str:
     """The glossary as one Markdown table per defining chapter, each under a heading "Chapter N".
 
     Tables of a page or less each, so that the handout can break the page
     between two chapters instead of moving one long table, whole, to the
-    next page.
+    next page.  Each table has its caption ``**Table 13.M** — Terms defined
+    in chapter N.`` on the line before it, M counting the tables; ``chapter``
+    is the glossary's own chapter number (13).
 
-    >>> print(glossary_by_chapter(GLOSSARY[:2]).splitlines()[0])
+    >>> print("\\n".join(glossary_by_chapter(GLOSSARY[:2]).splitlines()[:3]))
     ### Chapter 1
+    <BLANKLINE>
+    **Table 13.1** — Terms defined in chapter 1.
     """
     chapters: dict[int, list[Term]] = {}
     for t in terms:
         chapters.setdefault(t.notebook, []).append(t)
     return "\n\n".join(
-        f"### Chapter {n}\n\n{glossary_markdown(group)}" for n, group in chapters.items()
+        f"### Chapter {n}\n\n**Table {chapter}.{m}** — Terms defined in chapter {n}.\n\n"
+        f"{glossary_markdown(group)}"
+        for m, (n, group) in enumerate(chapters.items(), start=1)
     )
