@@ -3,7 +3,13 @@
 import sympy as sp
 
 from derivations import jury_conditions, routh_array, stable_interval
-from derivations.presentation.working import jury_table_markdown, routh_array_markdown
+import numpy as np
+
+from derivations.presentation.working import (
+    jury_table_markdown,
+    poles_markdown,
+    routh_array_markdown,
+)
 
 z, w = sp.symbols("z w")
 x = sp.Symbol("x", positive=True)
@@ -39,3 +45,21 @@ def test_routh_array_rows_match_the_library():
     assert [r[0] for r in rows] == ["$w^{2}$", "$w^{1}$", "$w^{0}$"]
     assert rows[1][1] == f"${sp.latex(sp.factor(2 - x), fold_short_frac=True)}$"
     assert len(rows) == len(routh_array(Q, w))
+
+
+def test_poles_markdown_lists_pairs_once_with_their_moduli():
+    # exercise 12.21: 25 z^3 - 55 z^2 + 40 z - 9, a pair of modulus 0.918 and a real pole 0.427
+    P = 25 * z**3 - 55 * z**2 + 40 * z - 9
+    text = poles_markdown(P, z)
+    roots = np.roots([25, -55, 40, -9])
+    pair = max(roots, key=lambda r: r.imag)
+    real = min(roots, key=lambda r: abs(r.imag)).real
+    assert text == (
+        f"$z = {pair.real:.3f} \\pm {pair.imag:.3f}i$ ($|z| = {abs(pair):.3f}$); "
+        f"$z = {real:.3f}$ ($|z| = {abs(real):.3f}$)"
+    )
+    assert text.startswith("$z = 0.886 \\pm 0.239i$ ($|z| = 0.918$)")
+    # largest modulus first: a real pole outside a pair comes first
+    assert poles_markdown((z - sp.Rational(9, 10)) * (z**2 - z + sp.Rational(1, 2)), z).startswith(
+        "$z = 0.900$"
+    )

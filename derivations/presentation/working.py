@@ -28,7 +28,7 @@ import sympy as sp
 from ..jury import jury_table
 from ..routh import routh_array
 
-__all__ = ["jury_table_markdown", "routh_array_markdown"]
+__all__ = ["jury_table_markdown", "poles_markdown", "routh_array_markdown"]
 
 
 def _tex(entry) -> str:
@@ -74,6 +74,49 @@ def jury_table_markdown(poly: sp.Expr, z: sp.Symbol) -> str:
             lines.append(f"| {number} | " + " | ".join(cells) + " |")
             number += 1
     return "\n".join(lines)
+
+
+def poles_markdown(poly: sp.Expr, z: sp.Symbol, digits: int = 3) -> str:
+    """The roots of a numeric polynomial in ``z`` and their moduli, as a student lists them.
+
+    A complex pair is written once, ``a \\pm bi``; each root (or pair) is
+    followed by its modulus ``|z|``, largest modulus first, so the reader sees
+    at once whether every pole is inside the unit circle.
+
+    Parameters
+    ----------
+    poly : Expr
+        A polynomial in ``z`` with numeric (real) coefficients.
+    z : Symbol
+    digits : int
+        Decimals printed.
+
+    Returns
+    -------
+    str
+        LaTeX in ``$...$``, the roots separated by "; ".
+
+    Examples
+    --------
+    >>> import sympy as sp
+    >>> z = sp.Symbol("z")
+    >>> print(poles_markdown(z**2 - z + sp.Rational(1, 2), z))
+    $z = 0.500 \\pm 0.500i$ ($|z| = 0.707$)
+    """
+    roots = [complex(r) for r in sp.Poly(sp.expand(poly), z).nroots(n=30)]
+    tol = 10.0 ** -(digits + 3)
+    parts = []
+    for r in sorted(roots, key=lambda c: (-abs(c), -c.imag)):
+        if r.imag < -tol:
+            continue  # the conjugate of a pair already written
+        if abs(r.imag) <= tol:
+            parts.append((abs(r), f"$z = {r.real:.{digits}f}$ ($|z| = {abs(r):.{digits}f}$)"))
+        else:
+            text = (
+                f"$z = {r.real:.{digits}f} \\pm {r.imag:.{digits}f}i$ ($|z| = {abs(r):.{digits}f}$)"
+            )
+            parts.append((abs(r), text))
+    return "; ".join(text for _, text in parts)
 
 
 def routh_array_markdown(poly: sp.Expr, w: sp.Symbol) -> str:
