@@ -1,10 +1,9 @@
 """presentation.working: the Jury table and the Routh array as a student writes them (real values)."""
 
+import numpy as np
 import sympy as sp
 
 from derivations import jury_conditions, routh_array, stable_interval
-import numpy as np
-
 from derivations.presentation.working import (
     jury_table_markdown,
     poles_markdown,
