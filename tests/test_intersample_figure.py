@@ -27,6 +27,7 @@ from derivations import (
 )
 from derivations.presentation.intersample_figure import (
     SampledResponse,
+    fractional_sampled_response,
     plot_sampled_response,
     sampled_response,
 )
@@ -158,3 +159,95 @@ def test_decimal_parameters_with_long_digits():
     resp = sampled_response(Km / s, s, Kc, z, 0.5, delay=1, r=60, samples=20, per_sample=4)
     curve, _ = _ode_loop(lambda x, v: np.array([Km * v]), 1, 0.5, Kc, 1, 20, 4, r=60.0)
     assert np.max(np.abs(resp.y - curve)) < 1e-7
+
+
+# --- a computation delay shorter than a sample (fractional_sampled_response) ---
+
+
+def _ode_fractional(rhs, n_states, T, gain, lam, samples, offsets, r=1.0):
+    """Angle at ``kT + offsets`` with u(k) = gain e(k) applied at kT + lam T, by solve_ivp."""
+    x, previous, out = np.zeros(n_states), 0.0, []
+    for _ in range(samples):
+        u = gain * (r - x[0])
+        row = []
+        for lo, hi, v in ((0.0, lam * T, previous), (lam * T, T, u)):
+            inside = [o for o in offsets if lo <= o <= hi]
+            if hi > lo:
+                sol = solve_ivp(
+                    lambda t, xx, v=v: rhs(xx, v),
+                    (lo, hi),
+                    x,
+                    t_eval=inside,
+                    rtol=1e-11,
+                    atol=1e-13,
+                    dense_output=True,
+                )
+                row.extend(sol.sol(o)[0] for o in inside if not (row and o == lo))
+                x = sol.y[:, -1] if not inside or inside[-1] != hi else sol.sol(hi)
+            elif not row:
+                row.extend(x[0] for _ in inside[:1])
+        out.append(row[: len(offsets)])
+        previous = u
+    return np.array(out).ravel()
+
+
+FRACTIONAL = {
+    "report 1/s, lam 1/4": (1 / s, R(3), R(1, 10), R(1, 4), lambda x, v: np.array([v]), 1),
+    "motor, lam 2/5": (
+        2 / (s * (R(1, 5) * s + 1)),
+        R(2),
+        R(1, 10),
+        R(2, 5),
+        lambda x, v: np.array([x[1], (2 * v - x[1]) / 0.2]),
+        2,
+    ),
+}
+
+
+@pytest.mark.parametrize("name", sorted(FRACTIONAL))
+def test_fractional_samples_are_the_discrete_step_response(name):
+    G, gain, T, lam, _, _ = FRACTIONAL[name]
+    resp = fractional_sampled_response(G, s, gain, z, T, lam, samples=20, per_sample=5)
+    H = closed_loop(gain, zoh_discretize(G * sp.exp(-lam * T * s), s, z, T), z)
+    exact = evaluate_sequence(step_response(H, z, k), k, range(21), dps=30)
+    assert np.allclose(resp.y_k, [float(v) for v in exact], atol=1e-12)
+    assert resp.delay == 0 and resp.u_offset == pytest.approx(float(lam * T))
+    assert resp.u_edges[0] == pytest.approx(float(lam * T))
+
+
+@pytest.mark.parametrize("name", sorted(FRACTIONAL))
+def test_fractional_curve_is_the_ode_solution(name):
+    G, gain, T, lam, rhs, n = FRACTIONAL[name]
+    resp = fractional_sampled_response(G, s, gain, z, T, lam, samples=12, per_sample=5)
+    offsets = sorted({round(float(T) * j / 5, 15) for j in range(6)} | {float(lam * T)})
+    ref = _ode_fractional(rhs, n, float(T), float(gain), float(lam), 12, offsets)
+    assert resp.y.shape == ref.shape
+    assert np.max(np.abs(resp.y - ref)) < 1e-8
+
+
+def test_fractional_ends_are_the_whole_sample_loops():
+    G, T = 2 / (s * (R(1, 5) * s + 1)), R(1, 10)
+    for lam, d in ((R(0), 0), (R(1), 1)):
+        frac = fractional_sampled_response(G, s, 1, z, T, lam, samples=10, per_sample=4)
+        whole = sampled_response(G, s, 1, z, T, delay=d, samples=10, per_sample=4)
+        assert np.allclose(frac.y_k, whole.y_k, atol=1e-12)
+        assert np.allclose(frac.y, whole.y, atol=1e-9)
+        assert frac.delay == d
+
+
+def test_fractional_integrator_kinks_at_the_delay():
+    # plant 1/s: theta(kT + lam T) = theta(k) + lam T u(k-1), straight lines between
+    g, T, lam = R(4), R(1, 10), R(1, 4)
+    resp = fractional_sampled_response(1 / s, s, g, z, T, lam, samples=8, per_sample=4)
+    y = resp.y.reshape(8, -1)  # offsets 0, T/4 (= lam T), T/2, 3T/4, T
+    u_prev = np.concatenate([[0.0], resp.u[:-1]])
+    assert np.allclose(y[:, 1], resp.y_k[:-1] + float(lam * T) * u_prev, atol=1e-12)
+    assert np.allclose(np.diff(y[:, 1:], axis=1), float(T) / 4 * resp.u[:, None], atol=1e-12)
+
+
+def test_fractional_bad_input():
+    for lam in (R(-1, 10), R(11, 10), sp.Symbol("lam")):
+        with pytest.raises(InvalidArgumentError):
+            fractional_sampled_response(1 / s, s, 1, z, R(1, 10), lam)
+    with pytest.raises(InvalidArgumentError):
+        fractional_sampled_response(1 / s, s, 1, z, R(1, 10), R(1, 2), samples=0)

@@ -49,7 +49,12 @@ from ..intersample import intersample_response
 from ..inverse_z import inverse_z
 from ..zoh import zoh_discretize
 
-__all__ = ["SampledResponse", "sampled_response", "plot_sampled_response"]
+__all__ = [
+    "SampledResponse",
+    "sampled_response",
+    "fractional_sampled_response",
+    "plot_sampled_response",
+]
 
 _DIGITS = 30  # digits of the roots a RootSum is expanded over
 
@@ -69,11 +74,15 @@ class SampledResponse:
         The sampling instants ``kT`` and the samples ``y(kT)``, ``k = 0 .. samples``.
     u : ndarray
         The held plant input over ``[kT, (k+1)T)``, ``k = 0 .. samples - 1``:
-        the controller output ``u(k - delay)``, zero before the first one arrives.
+        the controller output ``u(k - delay)``, zero before the first one arrives
+        (with ``u_offset`` > 0: over ``[kT + u_offset, (k+1)T + u_offset)``).
     period : float
         ``T``.
     delay : int
-        The computation delay in samples.
+        The computation delay in whole samples.
+    u_offset : float
+        The fraction of the delay in seconds, ``lam T`` of
+        :func:`fractional_sampled_response` (0 for a whole-sample delay).
     """
 
     t: np.ndarray
@@ -83,11 +92,12 @@ class SampledResponse:
     u: np.ndarray
     period: float
     delay: int
+    u_offset: float = 0.0
 
     @property
     def u_edges(self) -> np.ndarray:
-        """The times ``0, T, ..., samples T`` bounding the held input's steps."""
-        return np.arange(len(self.u) + 1) * self.period
+        """The times bounding the held input's steps: ``kT`` (plus ``u_offset``)."""
+        return np.arange(len(self.u) + 1) * self.period + self.u_offset
 
 
 def _expand_root_sums(expr: sp.Expr) -> sp.Expr:
@@ -237,6 +247,147 @@ def sampled_response(
         u=f_u(ks),
         period=Tf,
         delay=d,
+    )
+
+
+def _mp_series(F, z, n: int) -> list:
+    """``f(0 .. n-1)`` of ``F(z) = sum f(k) z^-k`` by long division at 30 digits."""
+    num, den = (sp.Poly(p, z).all_coeffs() for p in sp.fraction(sp.cancel(sp.together(F))))
+    if len(num) > len(den):
+        raise InvalidArgumentError("the response is not causal (improper in z)")
+    with mpmath.workdps(_DIGITS):
+        num = [mpmath.mpf(0)] * (len(den) - len(num)) + [
+            mpmath.mpmathify(sp.N(c, _DIGITS)) for c in num
+        ]
+        den = [mpmath.mpmathify(sp.N(c, _DIGITS)) for c in den]
+        rem, out = num + [mpmath.mpf(0)] * n, []
+        for i in range(n):
+            q = rem[i] / den[0]
+            out.append(float(q))
+            for j, d in enumerate(den):
+                rem[i + j] -= q * d
+    return out
+
+
+def fractional_sampled_response(
+    G,
+    s,
+    C,
+    z,
+    T,
+    lam,
+    *,
+    r=1,
+    samples: int = 30,
+    per_sample: int = 24,
+) -> SampledResponse:
+    r"""The exact response of the loop whose computation delay is ``lam T``, ``0 <= lam <= 1``.
+
+    The controller output ``u(k)``, computed from ``e(k) = r - y(kT)``, is
+    applied at ``kT + lam T`` and held until the next one arrives, so the
+    plant sees ``u(k-1)`` over ``[kT, kT + lam T)`` and ``u(k)`` after it.  The
+    output at ``kT + theta`` is the modified z-transform's: with the delayed
+    plant's pulse transfer function ``G_mu(z)`` (zero-order hold, then
+    ``G(s) e^{-mu T s}``),
+
+    .. math:: Y_\theta(z) = G_{\lambda - \theta/T}(z)\,U(z) \ (\theta \le \lambda T), \qquad
+              Y_\theta(z) = z\,G_{1 + \lambda - \theta/T}(z)\,U(z) \ (\theta > \lambda T),
+
+    with ``U(z) = C(z) E(z)`` and ``E = R/(1 + C G_lam)``; each is derived
+    exactly (:func:`derivations.zoh_discretize`) and its sequence found by long
+    division at 30 digits.
+
+    Parameters
+    ----------
+    G : Expr
+        The plant, a proper rational function of ``s`` with numeric coefficients.
+    s : Symbol
+    C : Expr
+        The controller, a rational function of ``z`` with numeric coefficients.
+    z : Symbol
+    T : number
+        The sampling period.
+    lam : number
+        The computation delay as a fraction of ``T``, ``0 <= lam <= 1``
+        (``lam = 1`` is :func:`sampled_response` with ``delay=1``).
+    r : number
+        The reference step's height.
+    samples, per_sample : int
+        As for :func:`sampled_response`.
+
+    Returns
+    -------
+    SampledResponse
+        ``u`` holds ``u(k)``, ``k = 0 .. samples - 1``, applied from
+        ``kT + lam T`` (``u_offset = lam T``); ``delay`` is 0 (1 for ``lam = 1``).
+
+    Raises
+    ------
+    InvalidArgumentError
+        ``lam`` outside ``[0, 1]`` or symbolic, or ``samples``/``per_sample``
+        not positive integers.
+
+    See Also
+    --------
+    sampled_response : A whole number of samples of delay.
+    derivations.fractional_report_plant : The report's plant with this delay.
+
+    Notes
+    -----
+    The modified z-transform with a delay shorter than a sample:
+    Franklin--Powell--Workman, *Digital Control of Dynamic Systems*, 3rd ed.,
+    §4.3.4; Ogata, *Discrete-Time Control Systems*, 2nd ed., §3-5.  Cost: one
+    exact ZOH discretisation per grid offset, so keep ``per_sample`` small
+    (the report's plant ``1/s`` is linear between its two kinks, ``kT`` and
+    ``kT + lam T``; any grid containing ``lam T`` draws it exactly).
+
+    Examples
+    --------
+    >>> import sympy as sp
+    >>> s, z = sp.symbols("s z")
+    >>> R = sp.Rational
+    >>> resp = fractional_sampled_response(1 / s, s, 5, z, R(1, 10), R(1, 2), samples=3, per_sample=2)
+    >>> resp.y_k.round(6).tolist()          # gT = 1/2, lam = 1/2
+    [0.0, 0.25, 0.6875, 0.953125]
+    >>> resp.y[:3].round(6).tolist()        # first period: u(-1) = 0 until T/2, then u(0) = 5
+    [0.0, 0.0, 0.25]
+    """
+    for name, value in (("samples", samples), ("per_sample", per_sample)):
+        if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < 1:
+            raise InvalidArgumentError(f"{name} must be a positive integer, not {value!r}")
+    s = _checks.as_symbol(s, "s")
+    z = _checks.as_symbol(z, "z")
+    T = _checks.check_period(_checks.exact(T, "T"))
+    C = _checks.exact(C, "C")
+    r = _checks.exact(r, "r")
+    lam = _checks.exact(lam, "lam")
+    if not lam.is_number or not (0 <= lam <= 1):
+        raise InvalidArgumentError(f"lam must be a number in [0, 1], not {lam}")
+    G_lam = zoh_discretize(G * sp.exp(-lam * T * s), s, z, T)
+    U = sp.together(C * r * z / (z - 1) / (1 + C * G_lam))
+    n = samples + 1
+    offsets = [T * sp.Rational(j, per_sample) for j in range(per_sample + 1)]
+    if lam * T not in offsets:
+        offsets = sorted(offsets + [lam * T])
+    columns = []
+    for theta in offsets:
+        if theta <= lam * T:
+            G_theta = zoh_discretize(G * sp.exp(-(lam * T - theta) * s), s, z, T)
+        else:
+            G_theta = z * zoh_discretize(G * sp.exp(-(T + lam * T - theta) * s), s, z, T)
+        columns.append(_mp_series(G_theta * U, z, n))
+    grid = np.array(columns).T  # grid[k, j] = y(kT + offsets[j])
+    Tf = float(T)
+    t = (np.arange(samples)[:, None] * Tf + np.array([float(o) for o in offsets])[None, :]).ravel()
+    return SampledResponse(
+        t=t,
+        y=grid[:samples].ravel(),
+        t_k=np.arange(n) * Tf,
+        y_k=grid[:, 0],
+        u=np.array(_mp_series(U, z, samples)),
+        period=Tf,
+        delay=1 if lam == 1 else 0,
+        u_offset=0.0 if lam == 1 else float(lam * T),
     )
 
 
