@@ -239,7 +239,8 @@ end
 
 -- A Markdown cell that opens with a heading containing "まとめ" is the
 -- notebook's summary: typeset as one box, never split across pages.  A
--- cell whose last paragraph ends with a colon (: or ：) introduces what follows (a
+-- cell whose last paragraph ends with a colon (: or ：), or is a table's caption,
+-- introduces what follows (a
 -- figure, a table, an output): that paragraph is kept on the page of the
 -- next block (Typst's sticky blocks).
 local SUMMARY_BOX =
@@ -263,7 +264,8 @@ local function layout_markdown_cell(div)
   end
   local last = div.content[#div.content]
   local text = last and last.t == "Para" and pandoc.utils.stringify(last) or ""
-  if text:match(":%s*$") or text:match("：%s*$") then
+  local caption = text:match("^Table %d+%.%d+") or text:match("^表 %d+%.%d+")
+  if text:match(":%s*$") or text:match("：%s*$") or caption then
     div.content[#div.content] = pandoc.Div({
       pandoc.RawBlock("typst", "#block(sticky: true)["),
       last,
