@@ -153,15 +153,38 @@ def _matched(C, s, z, T, infinite_zeros: int) -> sp.Expr:
         raise NotExactError(
             "the poles or zeros of C(s) have no closed form; use method='tustin' or 'zoh'"
         )
-    unscaled = sp.Mul(*(z - sp.exp(r * T) for r in zeros)) * (z + 1) ** infinite_zeros
-    unscaled /= sp.Mul(*(z - sp.exp(p * T) for p in poles))
-    k_s, c_s = _low_frequency(C, s, 0)
-    k_z, c_z = _low_frequency(unscaled, z, 1)
-    if k_s != k_z:  # pragma: no cover  (z = e^{sT} maps s = 0 to z = 1 one to one)
-        raise InvalidArgumentError("matched mapping changed the order at s = 0")
-    # C(s) ~ c_s s^-k and C(z) ~ K c_z (z - 1)^-k ~ K c_z (s T)^-k near s = 0
-    gain = sp.simplify(c_s * T**k_s / c_z)
-    return _tidy(sp.expand_complex(gain * unscaled) if unscaled.has(sp.I) else gain * unscaled, z)
+    # C(s) ~ c_s s^-k near s = 0; with z = e^{sT}, (z - 1) ~ s T: the gain matches c_s there
+    k, c_s = 0, None
+    N0, D0, x = N, D, sp.Poly(s, s)
+    while D0.eval(0) == 0:
+        D0, k = D0.exquo(x), k + 1
+    while N0.eval(0) == 0:
+        N0, k = N0.exquo(x), k - 1
+    c_s = N0.eval(0) / D0.eval(0)
+    zero_factors, zero_at_one = _mapped_factors(zeros, z, T)
+    pole_factors, pole_at_one = _mapped_factors(poles, z, T)
+    c_z = sp.Integer(2) ** infinite_zeros * zero_at_one / pole_at_one
+    gain = sp.factor_terms(c_s * T**k / c_z)
+    return gain * sp.Mul(*zero_factors) * (z + 1) ** infinite_zeros / sp.Mul(*pole_factors)
+
+
+def _mapped_factors(roots: list, z: sp.Symbol, T: sp.Expr) -> tuple[list, sp.Expr]:
+    """The factors ``z - e^{rT}`` of the mapped roots (a conjugate pair as one real quadratic),
+    and the product of ``1 - e^{rT}`` over the roots other than ``r = 0`` (each pair real too)."""
+    factors, at_one, left = [], sp.Integer(1), list(roots)
+    while left:
+        r = left.pop(0)
+        a, b = sp.re(r), sp.im(r)
+        if b != 0 and sp.conjugate(r) in left:
+            left.remove(sp.conjugate(r))
+            c = 2 * sp.exp(a * T) * sp.cos(b * T)
+            factors.append(z**2 - c * z + sp.exp(2 * a * T))
+            at_one *= 1 - c + sp.exp(2 * a * T)
+            continue
+        factors.append(z - sp.exp(r * T))
+        if r != 0:
+            at_one *= 1 - sp.exp(r * T)
+    return factors, at_one
 
 
 def c2d(
@@ -214,7 +237,7 @@ def c2d(
     >>> c2d(1/s, s, z, T)
     (T*z/2 + T/2)/(z - 1)
     >>> c2d((s + 1)/s, s, z, sp.log(2), "matched")
-    (2*z*log(2) - log(2))/(z - 1)
+    2*(z - 1/2)*log(2)/(z - 1)
     """
     s = _checks.as_symbol(s, "s")
     z = _checks.as_symbol(z, "z")
