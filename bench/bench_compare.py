@@ -40,26 +40,13 @@ import sympy as sp
 from sympy.core.cache import clear_cache
 
 from derivations import stable_interval, step_response, zoh_discretize
+from tests.references import series_coefficients
 
 ROOT = Path(__file__).resolve().parents[1]
 
 z, s = sp.symbols("z s")
 k = sp.Symbol("k", integer=True, nonnegative=True)
 g, T, K, tau = sp.symbols("g T K tau", positive=True)
-
-
-def series(F: sp.Expr, n: int) -> list:
-    """Samples 0..n-1 of F(z) by long division in 1/z (exact)."""
-    q = sp.Symbol("q")
-    num, den = sp.fraction(sp.together(F.subs(z, 1 / q)))
-    num, den = sp.Poly(sp.expand(num), q), sp.Poly(sp.expand(den), q)
-    lead = den.eval(0)
-    a = [den.coeff_monomial(q**i) for i in range(n)]
-    b = [num.coeff_monomial(q**i) for i in range(n)]
-    out = []
-    for i in range(n):
-        out.append((b[i] - sum(a[j] * out[i - j] for j in range(1, i + 1))) / lead)
-    return out
 
 
 def max_error(seq_fn, truth) -> float:
@@ -198,7 +185,7 @@ def bench_symbolic(quick: bool):
     cases = SYMBOLIC_CASES[:2] if quick else SYMBOLIC_CASES
     repeats = 1 if quick else 3
     for name, X, values in cases:
-        truth = series(X.subs(values), 25)
+        truth = series_coefficients(X.subs(values), z, 25)  # exact long division in 1/z
         entry = {"case": name}
         for tool, run, seq in (
             ("servo-z", lambda: step_response(X * (z - 1) / z, z, k), servo_sequence),

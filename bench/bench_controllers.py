@@ -42,7 +42,7 @@ from derivations import (
     stable_region,
     zoh_discretize,
 )
-from tests.references import fractional_zoh_reference, series
+from tests.references import fractional_zoh_reference, series_reference
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -76,7 +76,7 @@ PLANTS = [
 
 
 def pulse_error(G, Tv, lam_value, whole, Gz, n=16):
-    ours = series(Gz, z, n)
+    ours = series_reference(Gz, z, n)
     ref = fractional_zoh_reference(G, s, Tv, lam_value, n, whole=whole)
     with mpmath.workdps(50):
         return max(abs(a - b) / max(1, abs(b)) for a, b in zip(ours, ref))
@@ -209,7 +209,7 @@ def main() -> int:
             print(lines[-1], flush=True)
     G = zoh_discretize(1 / (s * (s + 1)), s, z, Tv)
     t, design = timed(lambda: deadbeat(G, z))
-    y = series(design.closed_loop * z / (z - 1), z, design.output_settles + 4)
+    y = series_reference(design.closed_loop * z / (z - 1), z, design.output_settles + 4)
     exact = all(abs(v - 1) < 1e-40 for v in y[design.output_settles :])
     lines += [
         "",

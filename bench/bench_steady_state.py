@@ -37,7 +37,7 @@ from derivations import (
     step_response,
     zoh_discretize,
 )
-from tests.references import sampled_loop_output, sequence
+from tests.references import sampled_loop_output, series_reference
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -130,7 +130,7 @@ def main() -> None:
         half = sp.Rational(1, 2)
         e_num = steady_state_error(half, G, z, Ts, "ramp")
         E = Ts * z / (z - 1) ** 2 / (1 + half * G)
-        tail = sequence(E, z, 6000)[-1]
+        tail = series_reference(E, z, 6000)[-1]
         with mpmath.workdps(40):
             err = abs(tail - mpmath.mpf(sp.N(e_num, 40)))
         t2, off = timed(lambda: disturbance_offset(K, G, z, disturbance_path=Gw))

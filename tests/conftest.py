@@ -11,7 +11,7 @@ import os
 
 import sympy as sp
 from hypothesis import HealthCheck, settings
-from references import root_moduli, series_coefficients  # noqa: F401  (re-exported)
+from references import max_root_modulus, series_coefficients  # noqa: F401  (re-exported)
 
 settings.register_profile(
     "servo-z",

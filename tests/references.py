@@ -5,12 +5,14 @@ the library it checks.
 
 * :func:`series_coefficients` -- the power-series recursion of ``N/D`` in
   exact arithmetic (sympy);
-* :func:`series_reference` -- the same recursion in mpmath at 50 digits;
+* :func:`series_reference` -- the same recursion in mpmath at 50 digits (any
+  numeric coefficients: exp, cos, ``CRootOf``; ``subs`` for parameters);
 * :func:`zoh_reference` -- a state-space ZOH (``Phi = e^{AT}``, ``Gamma`` from
   the augmented exponential) at 50 digits;
 * :func:`bisect_gain_bound` -- where the roots leave the unit disc, by a walk
   and a bisection on the spectral radius (mpmath);
-* :func:`root_moduli` -- the largest root modulus by numpy;
+* :func:`max_root_modulus` -- the largest root modulus by numpy (a
+  polynomial or its coefficients);
 * :func:`c2d_pulse` -- python-control's ``c2d`` (double precision).
 
 Other sections below hold the references of the newer modules.
@@ -46,8 +48,19 @@ def series_coefficients(F, var, n):
     return out
 
 
-def root_moduli(coefficients):
-    """Largest root modulus by numpy (an independent check)."""
+def max_root_modulus(poly, var=None, subs=None) -> float:
+    """Largest root modulus by numpy (an independent check); 0 for a constant.
+
+    ``poly`` is a polynomial in ``var`` (``subs`` substituted first) or, with
+    ``var`` left out, its coefficients, highest power first.
+    """
+    if var is None:
+        coefficients = list(poly)
+    else:
+        poly = sp.sympify(poly)
+        if subs:
+            poly = poly.subs(subs)
+        coefficients = sp.Poly(sp.expand(poly), var).all_coeffs()
     c = np.array([complex(sp.N(x)) for x in coefficients])
     while len(c) and c[0] == 0:
         c = c[1:]
@@ -154,14 +167,25 @@ def _numerator_denominator(F, var):
         return mp_coefficients(den, var), mp_coefficients(num, var)
 
 
-def series_reference(F, var, n) -> list:
-    """f(0..n-1) of F(var) = sum f(k) var^-k: D(z) Y(z) = N(z) read as a recursion in z^-1."""
+def series_reference(F, var, n, subs=None, dps=DPS) -> list:
+    """f(0..n-1) of F(var) = sum f(k) var^-k: D(z) Y(z) = N(z) read as a recursion in z^-1.
+
+    The long division of ``N/D`` in mpmath at ``dps`` digits (``subs``
+    substituted first).  No ``cancel`` of the exact expression: constants
+    such as ``exp(-1/2)``, ``cos(1)`` or a ``CRootOf`` stand for themselves
+    while the coefficients are read off (:func:`mp_coefficients`; each
+    ``CRootOf`` from ``mpmath.polyroots``), and a common factor of ``N`` and
+    ``D`` does not change the series.
+    """
+    F = sp.sympify(F)
+    if subs:
+        F = F.subs(subs)
     a, b = _numerator_denominator(F, var)
     nd = len(a) - 1
     assert len(b) - 1 <= nd, "F must be proper"
     b = [mpmath.mpf(0)] * (nd + 1 - len(b)) + b
     out = []
-    with mpmath.workdps(DPS):
+    with mpmath.workdps(dps):
         for m in range(n):
             acc = mpmath.mpmathify(b[m]) if m <= nd else mpmath.mpf(0)
             for j in range(1, min(m, nd) + 1):
@@ -273,44 +297,6 @@ def c2d_pulse(G, s, Tv, n, delay=0) -> list:
         *(sp.Float(c, 17) * z**i for i, c in enumerate(reversed(dd)))
     )
     return series_reference(Hz / z**delay, z, n)
-
-
-# ---------------------------------------------------------------------------
-# Steady state and responses to other inputs: the difference equation run
-# forward in 40-digit arithmetic (long division of N(z)/D(z) in z^-1).
-# ---------------------------------------------------------------------------
-
-
-def sequence(F, var, n, subs=None, dps=40):
-    """f(0..n-1) of F(var) = sum f(k) var^-k by recursion, in mpmath at ``dps`` digits."""
-    F = sp.sympify(F)
-    if subs:
-        F = F.subs(subs)
-    num, den = sp.fraction(sp.together(F))
-    N = sp.Poly(sp.expand(num), var)
-    D = sp.Poly(sp.expand(den), var)
-    with mpmath.workdps(dps):
-        a = [mpmath.mpf(sp.N(c, dps + 10)) for c in D.all_coeffs()]
-        nd = len(a) - 1
-        b = [mpmath.mpf(0)] * (nd + 1)
-        for (i,), c in N.terms():
-            b[nd - i] = mpmath.mpf(sp.N(c, dps + 10))
-        out = []
-        for m in range(n):
-            acc = b[m] if m < len(b) else mpmath.mpf(0)
-            for j in range(1, min(m, nd) + 1):
-                acc -= a[j] * out[m - j]
-            out.append(acc / a[0])
-        return out
-
-
-def max_root_modulus(poly, var, subs=None):
-    """Largest root modulus of a polynomial, by numpy (0 for a constant)."""
-    poly = sp.sympify(poly)
-    if subs:
-        poly = poly.subs(subs)
-    c = np.array([complex(sp.N(x)) for x in sp.Poly(sp.expand(poly), var).all_coeffs()])
-    return float(np.max(np.abs(np.roots(c)))) if len(c) > 1 else 0.0
 
 
 # ---------------------------------------------------------------------------
@@ -452,45 +438,6 @@ def fractional_zoh_reference(G, s, Tv, lam, n, whole=0) -> list:
             h.append(y)
             x = Phi * x + Gamma0 * u_now + Gamma1 * u_before
     return ([mpmath.mpf(0)] * whole + h)[:n]
-
-
-def series(F, z, n):
-    """f(0..n-1) of F(z) = sum f(k) z^-k at DPS digits (long division in mpmath).
-
-    No ``cancel`` or ``Poly`` of the exact expression: with exp/cos/CRootOf
-    atoms they take minutes.  Each ``CRootOf`` is first replaced by its value
-    to DPS + 20 digits, then the numerator and denominator are evaluated to
-    DPS + 20 digits and read off power by power; common factors do not change
-    the series.
-    """
-    num, den = sp.fraction(F)
-    extra = DPS + 20
-    roots = {r: r.evalf(extra) for r in F.atoms(sp.CRootOf)}
-
-    def coefficients(expr):
-        expr = sp.expand(sp.N(expr.xreplace(roots), extra))
-        terms = {}
-        for term in sp.Add.make_args(expr):
-            c, power = term.as_independent(z)
-            k = 0 if power == 1 else sp.degree(power, z)
-            terms[k] = terms.get(k, 0) + c
-        top = max(terms)
-        return [mpmath.mpmathify(sp.N(terms.get(k, 0), extra)) for k in range(top, -1, -1)]
-
-    with mpmath.workdps(DPS):
-        a = coefficients(den)
-        b_desc = coefficients(num)
-        nd = len(a) - 1
-        b = [mpmath.mpf(0)] * (nd + 1)
-        for i, c in enumerate(reversed(b_desc)):
-            b[nd - i] = c
-        out = []
-        for m in range(n):
-            acc = b[m] if m <= nd else mpmath.mpf(0)
-            for j in range(1, min(m, nd) + 1):
-                acc -= a[j] * out[m - j]
-            out.append(acc / a[0])
-    return out
 
 
 # -- margins of a sampled loop: a dense mpmath sweep of the unit circle ------------

@@ -10,7 +10,7 @@ import sympy as sp
 from conftest import T, s, z
 from hypothesis import given, settings
 from hypothesis import strategies as st
-from references import series
+from references import series_reference
 
 from derivations import characteristic_polynomial, zoh_discretize
 from derivations.controllers import (
@@ -160,7 +160,7 @@ def test_bad_maps():
 
 
 def _step_output(H, n):
-    return series(H * z / (z - 1), z, n)
+    return series_reference(H * z / (z - 1), z, n)
 
 
 @pytest.mark.parametrize(
@@ -177,7 +177,7 @@ def test_ripple_free_deadbeat_settles_exactly(G):
     d = deadbeat(G, z)
     N = d.output_settles
     y = _step_output(d.closed_loop, N + 6)
-    u = series(d.control * z / (z - 1), z, N + 6)
+    u = series_reference(d.control * z / (z - 1), z, N + 6)
     assert all(abs(v - 1) < 1e-40 for v in y[N:])
     assert abs(y[N - 1] - 1) > 1e-10  # not earlier than N
     M = d.control_settles

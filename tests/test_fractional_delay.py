@@ -6,7 +6,7 @@ import sympy as sp
 from conftest import T, g, s, z
 from hypothesis import given, settings
 from hypothesis import strategies as st
-from references import fractional_zoh_reference, series
+from references import fractional_zoh_reference, series_reference
 from test_zoh import plants
 
 from derivations import stable_interval, zoh_discretize
@@ -24,7 +24,7 @@ fractions = st.fractions(min_value=0, max_value=1, max_denominator=12).filter(la
 
 
 def _max_error(Gz, G, Tv, lam_value, whole, n=10):
-    ours = series(Gz, z, n)
+    ours = series_reference(Gz, z, n)
     ref = fractional_zoh_reference(G, s, Tv, lam_value, n, whole=whole)
     return max(float(abs(a - b)) / max(1.0, float(abs(b))) for a, b in zip(ours, ref))
 

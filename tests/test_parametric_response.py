@@ -12,7 +12,7 @@ import sympy as sp
 from conftest import k, s, z
 from hypothesis import given, settings
 from hypothesis import strategies as st
-from references import sequence
+from references import series_reference
 
 from derivations import (
     NotExactError,
@@ -27,7 +27,7 @@ T = sp.Symbol("T", positive=True)
 
 
 def _agrees(y, H, value, n=10):
-    ref = sequence(H.subs(K, value) * z / (z - 1), z, n)
+    ref = series_reference(H.subs(K, value) * z / (z - 1), z, n)
     got = evaluate_sequence(y, k, range(n), dps=35, subs={K: value})
     with mpmath.workdps(40):
         return max(abs(mpmath.mpf(str(a)) - b) for a, b in zip(got, ref)) < mpmath.mpf(10) ** -25

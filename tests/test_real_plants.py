@@ -1,12 +1,12 @@
 """The pipeline on real plants: time constants, any degree, complex coefficients.
 
-Every result of ``derivations`` is checked against references written here,
+Every result of ``derivations`` is checked against the references of ``references.py``,
 which share no code with the library: the power-series recursion of
 ``Y(z) = N/D`` in mpmath (long division in ``z^-1``), a state-space ZOH
 (``Phi = e^{AT}``, ``Gamma`` from the augmented exponential) at 50 digits,
 a bisection on the spectral radius for gain bounds, numpy roots, and
-python-control's ``c2d``.  ``test_regressions_issue11.py`` imports these
-references too.
+python-control's ``c2d`` (all in ``references.py``).  The cases of issue
+11 are in ``test_regressions_issue11.py``.
 """
 
 from __future__ import annotations
@@ -375,8 +375,8 @@ def test_control_round_trip_of_decimal_coefficients(num, den, Tv):
 
 def test_control_round_trip_of_the_example():
     H = 0.5 / (z**2 - z + 0.5)
-    system = to_control(H, z, 0.1)
-    assert system.dt == 0.1
+    system = to_control(H, z, 0.1, name="loop")
+    assert system.dt == 0.1 and system.name == "loop"
     back = from_control(system, z).expr
     assert sp.simplify(back - H) == 0
     assert sp.simplify(back - R(1, 2) / (z**2 - z + R(1, 2))) == 0

@@ -1,11 +1,13 @@
-"""Regressions of issue 11: real plants through the whole pipeline.
+"""Regressions of issue 11 ("tried as a new user would"): real plants through the pipeline.
 
 Each case once failed (a traceback, a hang, a wrong number) or guards a
-result that is easy to break.  The references -- the power-series
-recursion, the state-space ZOH at 50 digits, the bisection on the spectral
-radius -- are in ``test_real_plants.py`` and share no code with the library.
-Floats in a plant are read as the decimals they print (``0.2`` is 1/5), as
-everywhere in servo-z, so the references use those rationals.
+result that is easy to break; each is here once, with its verified value.
+The references -- the power-series recursion, the state-space ZOH at 50
+digits, the bisection on the spectral radius, ``mpmath.polyroots`` just
+inside and just outside each stable-gain bound -- are in ``references.py``
+and share no code with the library.  Floats in a plant are read as the
+decimals they print (``0.2`` is 1/5), as everywhere in servo-z, so the
+references use those rationals.
 """
 
 from __future__ import annotations
@@ -33,7 +35,6 @@ from derivations import (
     hurwitz_conditions,
     inverse_z,
     is_schur_stable,
-    jury_conditions,
     stable_interval,
     step_response,
     zoh_discretize,
@@ -47,19 +48,34 @@ x = sp.Symbol("x", real=True)
 R = sp.Rational
 
 
+def _radius(P, gain):
+    """Largest root modulus of P at K = gain, by ``mpmath.polyroots`` at 60 digits."""
+    with mpmath.workdps(60):
+        coeffs = [mp_number(c.subs(K, gain)) for c in sp.Poly(P, z).all_coeffs()]
+        return max(abs(r) for r in mpmath.polyroots(coeffs, maxsteps=300, extraprec=300))
+
+
 def _upper_bound_matches_bisection(P, expected):
-    """stable_interval(P, z, K) = (0, b): b against ``expected`` (20 digits) and a bisection."""
+    """stable_interval(P, z, K) = (0, b): b against ``expected`` (all its digits), a
+    bisection, and the roots just inside and just outside b (1e-25 relative)."""
     S = stable_interval(P, z, K)
     assert isinstance(S, sp.Interval) and S.left_open and S.right_open, S
     assert S.inf == 0
     b = mp_number(S.sup)
     with mpmath.workdps(DPS):
-        assert abs(b - mpmath.mpf(expected)) <= mpmath.mpf(10) ** -20 * abs(b), (S.sup, expected)
+        digits = mpmath.mpf(10) ** (5 - len(expected))
+        assert abs(b - mpmath.mpf(expected)) <= digits * abs(b), (S.sup, expected)
         bound = bisect_gain_bound(P.subs(K, x), z, x, R(1, 10**6), +1)
         assert abs(b - bound) <= mpmath.mpf(10) ** -20 * abs(bound), (S.sup, bound)
         # below 0 the loop is unstable (the integrator's pole leaves z = 1 outwards)
         terms = mp_terms(P.subs(K, x), z, x)
         assert spectral_radius(terms, -mpmath.mpf(1) / 10**6) >= 1
+    end = sp.N(S.sup, 60)
+    assert (
+        _radius(P, end * (1 - sp.Float("1e-25", 60)))
+        < 1
+        < _radius(P, end * (1 + sp.Float("1e-25", 60)))
+    )
     return S
 
 
@@ -83,6 +99,7 @@ def test_1_decimal_plant_with_delay_step_response_is_fast_and_right():
     G = _case1_plant()
     H = closed_loop(1, G, z)
     y = step_response(H, z, k)  # was > 12 min; its time is measured in bench/bench_plants.py
+    assert y.has(sp.RootSum)  # a cubic with coefficients in exp(-1/2)
     assert_close(
         evaluate_sequence(y, k, range(40), dps=40), series_reference(H * z / (z - 1), z, 40)
     )
@@ -142,8 +159,29 @@ def test_3_motor_with_unit_time_constant_and_delay(delay, expected):
 
 
 def test_4_first_order_lag_symbolic_step_response():
+    """Raised 'cannot solve the pole-structure condition exp(T/tau) - 1 = 0' before."""
     y = step_response(zoh_discretize(1 / (tau * s + 1), s, z, T), z, k)
     assert sp.simplify(y - (1 - sp.exp(-k * T / tau))) == 0
+
+
+@pytest.mark.slow  # a few seconds: left out of `make check`
+@pytest.mark.parametrize("delay", [0, 1])
+def test_4_symbolic_time_constant_gains_in_closed_form(delay):
+    """A bare PolynomialError before; now a closed form that equals the numeric path."""
+    chi = characteristic_polynomial(
+        K, zoh_discretize(1 / (s * (tau * s + 1)), s, z, T, delay=delay), z
+    )
+    S = stable_interval(chi, z, K)
+    assert S.start == 0 and S.end.has(sp.exp) and not S.end.has(sp.Float)
+    for Tv, tv in ((1, 1), (R(1, 10), R(1, 5)), (5, 1)):
+        numeric = stable_interval(chi.subs({T: Tv, tau: tv}), z, K)
+        assert abs(sp.N(S.end.subs({T: Tv, tau: tv}) - numeric.end, 40)) < 1e-30
+
+
+def test_4_symbolic_time_constant_two_delays_is_a_clear_refusal():
+    chi = characteristic_polynomial(K, zoh_discretize(1 / (s * (tau * s + 1)), s, z, T, delay=2), z)
+    with pytest.raises(ValueError, match="substitute numbers"):
+        stable_interval(chi, z, K)
 
 
 # 5 --------------------------------------------------------------------------
@@ -221,11 +259,12 @@ def test_8_zoh_of_a_complex_coefficient_plant():
         closed = [mpmath.mpc(0)] + [(1 - e) * e ** (n - 1) / 1j for n in range(1, 21)]
     assert_close(closed, zoh_reference(1 / (s + sp.I), s, Tv, 21), tol=1e-40)
     assert_close(series_reference(Gz, z, 21), closed)
+    # complex coefficients are not put in real form: inverse_z keeps them
+    assert Gz.has(sp.I)
+    assert_close(evaluate_sequence(inverse_z(Gz, z, k), k, range(21), dps=40), closed)
 
 
-def test_8_jury_conditions_refuse_complex_coefficients():
-    with pytest.raises(ValueError, match="complex"):
-        jury_conditions(z**2 - sp.I * z / 2 + R(1, 4), z)
+# jury_conditions refusing complex coefficients: tests/test_jury.py
 
 
 def test_8_stable_interval_refuses_complex_coefficients():
@@ -236,6 +275,7 @@ def test_8_stable_interval_refuses_complex_coefficients():
 def test_8_is_schur_stable_decides_complex_coefficients():
     assert is_schur_stable([1, -sp.I / 2, R(1, 4)]) is True  # roots of modulus 1/2
     assert is_schur_stable([1, -sp.I]) is False  # the root i
+    assert is_schur_stable([1, sp.I / 2]) is True and is_schur_stable([1, 2 * sp.I]) is False
 
 
 # 9 --------------------------------------------------------------------------
@@ -252,6 +292,7 @@ def test_9_root_at_minus_one_report_map():
     conditions = hurwitz_conditions(Q, w)
     assert not all(c is sp.true for c in conditions)
     assert sp.false in conditions
+    assert is_schur_stable([1, R(1, 2), -R(1, 2)]) is False  # (z + 1)(z - 1/2)
 
 
 def test_9_root_at_one_report_map():
@@ -277,3 +318,8 @@ def test_10_roots_form_of_a_rational_quadratic():
     reference = series_reference(H * z / (z - 1), z, 30)
     assert_close(evaluate_sequence(summed, k, range(30), dps=40), reference)
     assert_close(evaluate_sequence(default, k, range(30), dps=40), reference)
+
+
+def test_strings_are_never_evaluated():
+    with pytest.raises(TypeError, match="strings are never evaluated"):
+        is_schur_stable(["__import__('os').system('true')", 1])

@@ -1,9 +1,10 @@
-"""Jury, w-plane Routh/Hurwitz, stable_interval and numpy roots agree."""
+"""w-plane Routh/Hurwitz, stable_interval, the report-loop bounds and numpy roots agree
+(Jury alone: test_jury.py)."""
 
 import numpy as np
 import pytest
 import sympy as sp
-from conftest import T, g, root_moduli, w, z
+from conftest import T, g, max_root_modulus, w, z
 from hypothesis import assume, given
 from hypothesis import strategies as st
 
@@ -56,7 +57,7 @@ def test_stable_interval_matches_numpy_roots(P, points):
     for p in points:
         value = sp.Rational(p)
         coeffs = sp.Poly(P.subs(x, value), z).all_coeffs()
-        modulus = root_moduli(coeffs)
+        modulus = max_root_modulus(coeffs)
         if abs(modulus - 1) < 1e-6:
             continue  # too close to the boundary for floating point
         assert (value in S) == (modulus < 1), (P, value, S, modulus)
@@ -71,13 +72,11 @@ def numeric_polynomials(draw):
 
 
 @given(numeric_polynomials())
-def test_jury_hurwitz_and_roots_agree(P):
+def test_hurwitz_schur_and_roots_agree(P):
     coeffs = sp.Poly(P, z).all_coeffs()
-    modulus = root_moduli(coeffs)
+    modulus = max_root_modulus(coeffs)
     assume(abs(modulus - 1) > 1e-6)
-    by_roots = modulus < 1
-    jury = all(bool(sp.simplify(c)) for c in jury_conditions(P, z))
-    assert jury == by_roots
+    by_roots = modulus < 1  # Jury against the roots: tests/test_jury.py
     Q = bilinear(P, z, w)
     if sp.degree(Q, w) == sp.degree(P, z):  # no root at z = -1
         lead = sp.Poly(Q, w).LC()
@@ -138,6 +137,6 @@ def test_stability_map_vectorised_matches_roots():
     bound_x = float(stable_gain_interval(1, z, g, T).end * T)
     for gv in np.linspace(0.5, 30, 7):
         for Tv in (0.02, 0.1, 0.5):
-            modulus = root_moduli([1, -1, gv * Tv])
+            modulus = max_root_modulus([1, -1, gv * Tv])
             if abs(modulus - 1) > 1e-9:
                 assert (gv * Tv < bound_x) == (modulus < 1)

@@ -10,7 +10,7 @@ import sympy as sp
 from conftest import T, g, k, s, z
 from hypothesis import assume, given
 from hypothesis import strategies as st
-from references import max_root_modulus, sequence
+from references import max_root_modulus, series_reference
 
 from derivations import (
     ErrorConstants,
@@ -84,7 +84,7 @@ def stable_rational(draw):
 def test_final_value_matches_the_recursion(H):
     F = H * z / (z - 1)
     value = final_value(F, z)
-    tail = sequence(F, z, 400)[-1]
+    tail = series_reference(F, z, 400)[-1]
     assert abs(mpmath.mpf(sp.N(value, 40)) - tail) < mpmath.mpf(10) ** -12
 
 
@@ -125,7 +125,7 @@ def test_ramp_error_matches_the_recursion_on_a_real_plant():
     value = steady_state_error(Kv, G, z, 1, "ramp")
     assert value == 2
     E = z / (z - 1) ** 2 / (1 + Kv * G)
-    assert abs(sequence(E, z, 600)[-1] - 2) < mpmath.mpf(10) ** -15
+    assert abs(series_reference(E, z, 600)[-1] - 2) < mpmath.mpf(10) ** -15
     cond = steady_state_error(K, G, z, 1, "ramp")
     assert cond.args[0][0] == 1 / K
     assert cond.args[0][1].subs(K, half) == sp.true
@@ -170,7 +170,7 @@ def test_load_torque_offset_of_the_servo():
     Gw = zoh_discretize(1 / s, s, z, half)
     assert disturbance_offset(1, G, z, disturbance_path=Gw) == 1
     Y = Gw * z / (z - 1) / (1 + G)
-    assert abs(sequence(Y, z, 300)[-1] - 1) < mpmath.mpf(10) ** -20
+    assert abs(series_reference(Y, z, 300)[-1] - 1) < mpmath.mpf(10) ** -20
     # an integrator in the controller rejects it
     C = sp.Rational(1, 5) * (z - sp.Rational(4, 5)) / (z - 1)
     assert disturbance_offset(C, G, z, disturbance_path=Gw) == 0
@@ -181,12 +181,12 @@ def test_response_to_other_inputs_matches_the_recursion():
     values = {g: 2, T: sp.Rational(1, 10)}
     for name, R in (("step", z / (z - 1)), ("ramp", z / (z - 1) ** 2), ("impulse", 1)):
         y = response(H, z, k, name)
-        ref = sequence(H * R, z, 12, subs=values)
+        ref = series_reference(H * R, z, 12, subs=values)
         for n in range(12):
             assert _close(y.subs(values).subs(k, n), ref[n]), (name, n)
     R = z / (z - sp.Rational(1, 3)) + z / (z + 1)
     y = response(half / (z - half), z, k, R)
-    ref = sequence(half / (z - half) * R, z, 10)
+    ref = series_reference(half / (z - half) * R, z, 10)
     assert all(_close(y.subs(k, n), ref[n]) for n in range(10))
     with pytest.raises(InvalidArgumentError):
         response(H, z, k, "chirp")
@@ -213,7 +213,7 @@ def test_ramp_error_is_one_over_kv_and_matches_the_recursion(loop):
     e = steady_state_error(gain, G, z, Ts, "ramp")
     assert e == 1 / gain  # Kv = gain for these plants (continuous velocity constant 1)
     E = Ts * z / (z - 1) ** 2 / (1 + gain * G)
-    tail = sequence(E, z, 1500)[-1]
+    tail = series_reference(E, z, 1500)[-1]
     assert abs(tail - mpmath.mpf(sp.N(e, 40))) < mpmath.mpf(10) ** -10
 
 
