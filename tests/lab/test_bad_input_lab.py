@@ -550,7 +550,9 @@ def _setup(tmp_path, kind):
         "units column": ["--units", "speed=s"],
         "units unit": ["--units", "time=h"],
         "unknown option": ["--gian", "1"],
-        "strict on a warning": ["--strict", "--period", "0.0001", "--log-interval", "0.1"],
+        # a gain 2.5 times too small: K_c disagrees with the bundled runs' (a warning);
+        # --strict makes it the one error line (cheap: no fine-period simulation)
+        "strict on a warning": ["--strict", "--gain", "0.4"],
     }[kind]
 
 
@@ -586,9 +588,14 @@ CLI_CASES = {
     "units column": ["argument --units", "unknown column 'speed'"],
     "units unit": ["--units", "unknown unit 'h' for time"],
     "unknown option": ["unrecognized arguments: --gian"],
-    "strict on a warning": ["--strict", "quality check"],
+    "strict on a warning": [
+        "--strict",
+        "quality check",
+        "K_c",
+        "2.5 times larger than the bundled",
+    ],
 }
-SLOW_CLI = {"strict on a warning"}
+SLOW_CLI: set[str] = set()  # cases too slow for `make check` (none since the strict case is cheap)
 
 
 @pytest.mark.parametrize(
