@@ -1,4 +1,4 @@
-"""Shared symbols, the hypothesis profile and notebook fixtures for the tests.
+"""Shared symbols, the hypothesis profile, notebook fixtures and the shared handout build.
 
 The independent references (power-series recursion, state-space ZOH,
 bisection, numpy roots, python-control) are in ``references.py``; conftest
@@ -7,8 +7,11 @@ re-exports the two oldest for the tests that import them from here.
 
 from __future__ import annotations
 
+import contextlib
 import os
+from pathlib import Path
 
+import pytest
 import sympy as sp
 from hypothesis import HealthCheck, settings
 from references import max_root_modulus, series_coefficients  # noqa: F401  (re-exported)
@@ -50,3 +53,80 @@ def pytest_collection_modifyitems(config, items):
     for item in items:
         if str(item.fspath).endswith(".ipynb"):
             item.add_marker(pytest.mark.slow)
+
+
+# -- one handout build per test session ----------------------------------------------------
+#
+# The build is what ``make handouts`` does (every notebook executed once, both
+# languages, every edition, the combined handouts); the rebuild typesets the
+# executed notebooks of that build again with ``--stored`` (both languages), so
+# that comparing the two shows that typesetting is reproducible and that the
+# stored-outputs route gives the same bytes as the executing one.
+#
+# Under pytest-xdist every worker is its own process: the first that needs a
+# build makes it in the session's shared temporary folder while holding a file
+# lock, the others wait on the lock and read the result (``fcntl``; where it is
+# missing, each worker builds its own copy).
+
+try:
+    import fcntl
+except ImportError:  # Windows: no lock, so no sharing between workers
+    fcntl = None
+
+
+def _shared_root(tmp_path_factory) -> Path:
+    base = tmp_path_factory.getbasetemp()
+    # xdist: basetemp is <session>/popen-gwN, one per worker, in one session folder
+    if fcntl is not None and os.environ.get("PYTEST_XDIST_WORKER"):
+        return base.parent
+    return base
+
+
+@contextlib.contextmanager
+def _locked(path: Path):
+    with open(path, "a") as handle:
+        if fcntl is not None:
+            fcntl.flock(handle, fcntl.LOCK_EX)
+        try:
+            yield
+        finally:
+            if fcntl is not None:
+                fcntl.flock(handle, fcntl.LOCK_UN)
+
+
+def shared_build(tmp_path_factory, name: str, argv) -> Path:
+    """``<root>/<name>`` built once per session by ``tools.handouts`` with ``argv(out)``."""
+    root = _shared_root(tmp_path_factory)
+    out = root / f"shared-{name}"
+    status = root / f"shared-{name}.status"
+    with _locked(root / f"shared-{name}.lock"):
+        if not status.exists():
+            try:
+                from tools.handouts import build as build_handouts  # noqa: PLC0415
+
+                code = build_handouts.main([str(a) for a in argv(out)])
+            except BaseException as exc:  # a crash: the waiting workers must not rebuild
+                status.write_text(f"crashed: {exc!r}", encoding="utf-8")
+                raise
+            status.write_text(str(code), encoding="utf-8")
+        result = status.read_text(encoding="utf-8")
+    assert result == "0", f"the shared handout build {name} failed: exit status {result}"
+    return out
+
+
+@pytest.fixture(scope="session")
+def handouts(tmp_path_factory) -> Path:
+    """``make handouts`` into a temporary folder: English at the top, Japanese in ``ja/``,
+    the executed notebooks in ``executed/``, the Japanese notebooks in ``notebooks/ja/``."""
+    return shared_build(tmp_path_factory, "handouts", lambda out: ["--out", out])
+
+
+@pytest.fixture(scope="session")
+def handouts_rebuilt(tmp_path_factory, handouts) -> Path:
+    """The handouts typeset again, both languages, from the build's executed notebooks."""
+    executed = sorted((handouts / "executed").glob("*.ipynb"))
+    return shared_build(
+        tmp_path_factory,
+        "rebuilt",
+        lambda out: ["--stored", "--lang", "en,ja", "--out", out, *executed],
+    )

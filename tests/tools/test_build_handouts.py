@@ -1,8 +1,9 @@
-"""PDF handouts: built from the stored notebooks, reproducible, Japanese embedded, failures clean.
+"""PDF handouts: built from fresh executions, reproducible, Japanese embedded, failures clean.
 
-The full build (``make handouts``) executes the notebooks first; here the
-stored outputs are typeset (``--stored``), which nbval keeps current, so the
-test runs in seconds.
+The PDFs read here are the session's shared build (``conftest.handouts``:
+``make handouts`` into a temporary folder, shared with
+``test_japanese_edition.py``); the rebuild (``conftest.handouts_rebuilt``)
+typesets the executed notebooks again with ``--stored``.
 """
 
 import re
@@ -24,13 +25,6 @@ NOTEBOOKS = sorted(p.stem for p in (ROOT / "notebooks").glob("[0-9][0-9]_*.ipynb
 
 def build(out, *extra):
     return build_handouts.main(["--stored", "--out", str(out), *extra])
-
-
-@pytest.fixture(scope="module")
-def handouts(tmp_path_factory):
-    out = tmp_path_factory.mktemp("handouts")
-    assert build(out) == 0
-    return out
 
 
 def text_of(path):
@@ -164,13 +158,35 @@ def test_equation_numbers_and_math(handouts):
     assert "用語集" in combined and "まとめ" in combined
 
 
-def test_two_builds_are_identical(handouts, tmp_path):
-    assert build(tmp_path) == 0
-    pdfs = sorted(handouts.rglob("*.pdf"))
+def test_two_builds_are_identical(handouts, handouts_rebuilt):
+    """Every English PDF again, from the stored route: the same bytes (Japanese:
+    test_japanese_edition.test_rebuild_is_byte_identical)."""
+    pdfs = sorted(p for p in handouts.rglob("*.pdf") if p.relative_to(handouts).parts[0] != "ja")
     assert len(pdfs) == 2 * (len(NOTEBOOKS) + 1) + 2
     for pdf in pdfs:
         name = pdf.relative_to(handouts)
-        assert (tmp_path / name).read_bytes() == pdf.read_bytes(), name
+        assert (handouts_rebuilt / name).read_bytes() == pdf.read_bytes(), name
+
+
+def _figures(nb):
+    return [
+        o["data"]["image/png"]
+        for c in nb.cells
+        if c.cell_type == "code"
+        for o in c.outputs
+        if "image/png" in o.get("data", {})
+    ]
+
+
+@pytest.mark.parametrize("name", NOTEBOOKS)
+def test_fresh_figures_equal_the_stored_ones(handouts, name):
+    """An execution draws every figure to the same bytes as the stored run did
+    (nbval does not compare images): figures are reproducible and stored ones current."""
+    import nbformat
+
+    stored = nbformat.read(ROOT / "notebooks" / f"{name}.ipynb", as_version=4)
+    fresh = nbformat.read(handouts / "executed" / f"{name}.ipynb", as_version=4)
+    assert _figures(fresh) == _figures(stored)
 
 
 def test_typst_warning_fails_the_build(tmp_path):

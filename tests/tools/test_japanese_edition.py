@@ -1,8 +1,11 @@
 """The Japanese edition: every edition built, Japanese throughout, one term per concept,
 fonts embedded, notebooks equal to the English ones but for the words, rebuilds identical.
 
-The notebooks are executed (the kernels draw the Japanese figures), twice:
-the second build must give the same bytes.
+The build is the session's shared one (``conftest.handouts``: the notebooks
+executed once, the kernels drawing the Japanese figures, both languages);
+the rebuild typesets its executed notebooks again and must give the same
+bytes.  That fresh executions draw the same figures is checked in
+``test_build_handouts.py`` (fresh PNGs against the stored ones).
 """
 
 import re
@@ -32,11 +35,8 @@ KEPT = (
 
 
 @pytest.fixture(scope="module")
-def builds(tmp_path_factory):
-    first, second = tmp_path_factory.mktemp("ja1"), tmp_path_factory.mktemp("ja2")
-    for out in (first, second):
-        assert build_handouts.main(["--lang", "ja", "--out", str(out)]) == 0
-    return first, second
+def builds(handouts, handouts_rebuilt):
+    return handouts, handouts_rebuilt
 
 
 def lines_of(path):
@@ -52,7 +52,6 @@ def test_every_edition_in_japanese(builds):
         assert (ja / name).is_file()
     for name in ("servo-z_exercises.pdf", "servo-z_solutions.pdf"):
         assert JAPANESE.search("".join(lines_of(ja / name)))
-    assert not (builds[0] / "servo-z_handouts.pdf").exists()  # --lang ja: no English edition
     notebooks = builds[0] / "notebooks" / "ja"
     assert sorted(p.stem for p in notebooks.glob("*.ipynb")) == NOTEBOOKS
 
@@ -187,8 +186,9 @@ def test_missing_and_fuzzy_translations_fail_the_build(tmp_path):
     assert build_handouts.main(args) == 2
     assert not (tmp_path / "out" / "ja" / "01_demo.pdf").exists()
     catalog({"# A title": "# 題", "A paragraph to translate.": "訳す段落。"})
-    assert build_handouts.main(args) == 0
+    assert build_handouts.main([*args, "--lang", "ja"]) == 0
     assert "訳す段落" in "".join(lines_of(tmp_path / "out" / "ja" / "01_demo.pdf"))
+    assert not (tmp_path / "out" / "01_demo.pdf").exists()  # --lang ja: no English edition
 
 
 def test_japanese_line_breaking(builds):
