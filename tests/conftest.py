@@ -48,11 +48,82 @@ def make_notebook(path, *sources, title="# Test notebook"):
 
 def pytest_collection_modifyitems(config, items):
     """Mark nbval's notebook cells ``slow``: ``make check`` leaves them out."""
-    import pytest
-
     for item in items:
         if str(item.fspath).endswith(".ipynb"):
             item.add_marker(pytest.mark.slow)
+
+
+# -- nbval's kernels forked from one zygote ------------------------------------------------
+#
+# A fresh kernel spends 2-3 s of CPU importing SymPy, NumPy, SciPy, matplotlib,
+# python-control and ``derivations`` before the first cell; the notebooks'
+# kernels are forked instead from one process that has imported them
+# (tools/handouts/kernel_zygote.py, the handout build's own mechanism, whose
+# kernels start like fresh ones: tests/tools/test_kernel_zygote.py).  Only
+# with ``--nbval-current-env`` (pyproject's addopts), where ``fork`` exists,
+# and unless SERVO_Z_NO_ZYGOTE is set; nbval still compares every output.
+
+_ZYGOTE: dict = {}
+
+
+def _start_nbval_zygote(config) -> None:
+    import json  # noqa: PLC0415
+    import subprocess  # noqa: PLC0415
+    import sys  # noqa: PLC0415
+    import tempfile  # noqa: PLC0415
+
+    import nbval.kernel  # noqa: PLC0415
+
+    from tools.handouts import kernel_zygote  # noqa: PLC0415
+
+    folder = Path(tempfile.mkdtemp(prefix="servo-z-nbval-"))
+    sock = folder / "zygote.sock"
+    _ZYGOTE["process"] = subprocess.Popen(
+        [sys.executable, str(Path(kernel_zygote.__file__).resolve()), "serve", str(sock)],
+        stdin=subprocess.DEVNULL,
+    )
+    _ZYGOTE["folder"] = folder
+    spec_dir = kernel_zygote.kernel_spec_dir(folder, sock) / kernel_zygote.KERNEL_NAME
+    spec = json.loads((spec_dir / "kernel.json").read_text(encoding="utf-8"))
+    manager = nbval.kernel.NbvalKernelspecManager
+    original = manager.get_kernel_spec
+
+    def get_kernel_spec(self, kernel_name):
+        if kernel_name == nbval.kernel.CURRENT_ENV_KERNEL_NAME:
+            return self.kernel_spec_class(resource_dir=str(spec_dir), **spec)
+        return original(self, kernel_name)
+
+    manager.get_kernel_spec = get_kernel_spec
+    # the first kernel waits for the zygote's imports: allow for a loaded machine
+    option = config.option
+    option.nbval_kernel_startup_timeout = max(int(option.nbval_kernel_startup_timeout), 300)
+
+
+def pytest_collection_finish(session):
+    """Start the zygote as soon as notebooks are collected, so it imports while tests run."""
+    config = session.config
+    if (
+        _ZYGOTE
+        or not hasattr(os, "fork")
+        or os.environ.get("SERVO_Z_NO_ZYGOTE")
+        or not getattr(config.option, "nbval_current_env", False)
+        or not any(str(item.fspath).endswith(".ipynb") for item in session.items)
+    ):
+        return
+    _start_nbval_zygote(config)
+
+
+def pytest_unconfigure(config):
+    process = _ZYGOTE.pop("process", None)
+    if process is not None:
+        process.terminate()
+        try:
+            process.wait(timeout=10)
+        except Exception:  # noqa: BLE001  (it ends with its parent anyway)
+            process.kill()
+        import shutil  # noqa: PLC0415
+
+        shutil.rmtree(_ZYGOTE.pop("folder"), ignore_errors=True)
 
 
 # -- one handout build per test session ----------------------------------------------------

@@ -6,6 +6,7 @@ The PDFs read here are the session's shared build (``conftest.handouts``:
 typesets the executed notebooks again with ``--stored``.
 """
 
+import functools
 import re
 import shutil
 import unicodedata
@@ -27,8 +28,15 @@ def build(out, *extra):
     return build_handouts.main(["--stored", "--out", str(out), *extra])
 
 
-def text_of(path):
+@functools.cache
+def _text_of(path, stamp):
     return "".join(page.extract_text() for page in pypdf.PdfReader(path).pages)
+
+
+def text_of(path):
+    """The PDF's text (parsed once per file version: several tests read the same PDFs)."""
+    info = Path(path).stat()
+    return _text_of(Path(path), (info.st_mtime_ns, info.st_size))
 
 
 def test_one_pdf_per_notebook_and_a_combined_one(handouts):

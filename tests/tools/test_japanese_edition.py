@@ -8,6 +8,7 @@ bytes.  That fresh executions draw the same figures is checked in
 ``test_build_handouts.py`` (fresh PNGs against the stored ones).
 """
 
+import functools
 import re
 import unicodedata
 from pathlib import Path
@@ -39,9 +40,16 @@ def builds(handouts, handouts_rebuilt):
     return handouts, handouts_rebuilt
 
 
-def lines_of(path):
+@functools.cache
+def _lines_of(path, stamp):
     text = "\n".join(page.extract_text() for page in pypdf.PdfReader(path).pages)
-    return [" ".join(line.split()) for line in text.splitlines() if line.strip()]
+    return tuple(" ".join(line.split()) for line in text.splitlines() if line.strip())
+
+
+def lines_of(path):
+    """The PDF's text lines, each whitespace run one space (parsed once per file version)."""
+    info = Path(path).stat()
+    return list(_lines_of(Path(path), (info.st_mtime_ns, info.st_size)))
 
 
 def test_every_edition_in_japanese(builds):
