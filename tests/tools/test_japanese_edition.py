@@ -1,10 +1,14 @@
 """The Japanese edition: every edition built, Japanese throughout, one term per concept,
 fonts embedded, notebooks equal to the English ones but for the words, rebuilds identical.
 
-The notebooks are executed (the kernels draw the Japanese figures), twice:
-the second build must give the same bytes.
+The build is the session's shared one (``conftest.handouts``: the notebooks
+executed once, the kernels drawing the Japanese figures, both languages);
+the rebuild typesets its executed notebooks again and must give the same
+bytes.  That fresh executions draw the same figures is checked in
+``test_build_handouts.py`` (fresh PNGs against the stored ones).
 """
 
+import functools
 import re
 import unicodedata
 from pathlib import Path
@@ -32,16 +36,20 @@ KEPT = (
 
 
 @pytest.fixture(scope="module")
-def builds(tmp_path_factory):
-    first, second = tmp_path_factory.mktemp("ja1"), tmp_path_factory.mktemp("ja2")
-    for out in (first, second):
-        assert build_handouts.main(["--lang", "ja", "--out", str(out)]) == 0
-    return first, second
+def builds(handouts, handouts_rebuilt):
+    return handouts, handouts_rebuilt
+
+
+@functools.cache
+def _lines_of(path, stamp):
+    text = "\n".join(page.extract_text() for page in pypdf.PdfReader(path).pages)
+    return tuple(" ".join(line.split()) for line in text.splitlines() if line.strip())
 
 
 def lines_of(path):
-    text = "\n".join(page.extract_text() for page in pypdf.PdfReader(path).pages)
-    return [" ".join(line.split()) for line in text.splitlines() if line.strip()]
+    """The PDF's text lines, each whitespace run one space (parsed once per file version)."""
+    info = Path(path).stat()
+    return list(_lines_of(Path(path), (info.st_mtime_ns, info.st_size)))
 
 
 def test_every_edition_in_japanese(builds):
@@ -52,7 +60,6 @@ def test_every_edition_in_japanese(builds):
         assert (ja / name).is_file()
     for name in ("servo-z_exercises.pdf", "servo-z_solutions.pdf"):
         assert JAPANESE.search("".join(lines_of(ja / name)))
-    assert not (builds[0] / "servo-z_handouts.pdf").exists()  # --lang ja: no English edition
     notebooks = builds[0] / "notebooks" / "ja"
     assert sorted(p.stem for p in notebooks.glob("*.ipynb")) == NOTEBOOKS
 
@@ -187,8 +194,9 @@ def test_missing_and_fuzzy_translations_fail_the_build(tmp_path):
     assert build_handouts.main(args) == 2
     assert not (tmp_path / "out" / "ja" / "01_demo.pdf").exists()
     catalog({"# A title": "# 題", "A paragraph to translate.": "訳す段落。"})
-    assert build_handouts.main(args) == 0
+    assert build_handouts.main([*args, "--lang", "ja"]) == 0
     assert "訳す段落" in "".join(lines_of(tmp_path / "out" / "ja" / "01_demo.pdf"))
+    assert not (tmp_path / "out" / "01_demo.pdf").exists()  # --lang ja: no English edition
 
 
 def test_japanese_line_breaking(builds):
