@@ -233,6 +233,8 @@ JSON_SCHEMA = {
 
 #: Above this many rows in all (or this many bytes of files) progress is shown.
 PROGRESS_ROWS = 50_000
+#: Progress is also shown once a run of the analyser has taken this many seconds.
+PROGRESS_SECONDS = 2.0
 PROGRESS_BYTES = 2_000_000
 #: Most points drawn per curve in a figure (longer runs are thinned, keeping extremes).
 FIGURE_POINTS = 4000
@@ -456,7 +458,9 @@ class _Progress:
         self.start = time.perf_counter()
 
     def _showing(self) -> bool:
-        return not self.quiet and (self.enabled or time.perf_counter() - self.start > 2.0)
+        return not self.quiet and (
+            self.enabled or time.perf_counter() - self.start > PROGRESS_SECONDS
+        )
 
     def __call__(self, text: str) -> None:
         """Show ``text`` (already in the output language)."""
