@@ -92,7 +92,11 @@ def _grid(ax, T: float, zetas, fractions):
         zz = np.exp(wnT * (-zeta + 1j * np.sqrt(1 - zeta**2)))
         for sign in (1, -1):
             ax.plot(zz.real, sign * zz.imag, color="0.75", lw=0.6, zorder=0)
-        ax.annotate(f"ζ = {zeta:g}", (zz[60].real, zz[60].imag), fontsize=9, color="0.35")
+        # label at the angle 100 deg, left of the imaginary axis: clear of a locus on Re z > 0
+        k = int(np.argmin(np.abs(np.angle(zz) - np.radians(100))))
+        ax.annotate(
+            f"ζ = {zeta:g}", (zz[k].real, zz[k].imag), fontsize=10, color="0.35", ha="right"
+        )
     zeta = np.linspace(0, 1, 100)
     for f in fractions:
         wnT = f * np.pi
@@ -105,7 +109,7 @@ def _grid(ax, T: float, zetas, fractions):
             f"ωn = {wnT / T:.3g} rad/s",
             (x0, y0),
             xytext=(x0 + 0.03, y0 + 0.03) if inside else (x0 * 1.04, y0 * 1.04 + 0.02),
-            fontsize=9,
+            fontsize=10,
             color="0.35",
             ha="left" if inside or x0 >= 0 else "right",
         )
@@ -129,7 +133,7 @@ def _shade(ax, region) -> None:
         "s",
         color="#f6d28b",
         ms=8,
-        label=f"許容領域 admissible, $\\zeta \\geq {zeta_min:.2f}$, $|z| \\leq {radius:.2f}$",
+        label=f"admissible region, $\\zeta \\geq {zeta_min:.2f}$, $|z| \\leq {radius:.2f}$",
     )
 
 
@@ -181,7 +185,7 @@ def locus_figure(
         if region is not None:
             _shade(ax, region)
         t = np.linspace(0, 2 * np.pi, 400)
-        ax.plot(np.cos(t), np.sin(t), color="k", lw=1.0, label="単位円 unit circle |z| = 1")
+        ax.plot(np.cos(t), np.sin(t), color="k", lw=1.0, label="unit circle |z| = 1")
         for j in range(roots.shape[1]):
             ax.plot(
                 roots[:, j].real,
@@ -189,10 +193,10 @@ def locus_figure(
                 color="C0",
                 lw=1.4,
                 gid=BRANCH_GID,
-                label="根軌跡 root locus" if j == 0 else None,
+                label="root locus" if j == 0 else None,
             )
         poles = np.roots(d)
-        ax.plot(poles.real, poles.imag, "x", color="C3", ms=8, label="開ループ極 open-loop poles")
+        ax.plot(poles.real, poles.imag, "x", color="C3", ms=8, label="open-loop poles")
         if len(n) > 1 and np.any(n[:-1] != 0):
             zeros = np.roots(np.trim_zeros(n, "f"))
             ax.plot(
@@ -202,7 +206,7 @@ def locus_figure(
                 mfc="none",
                 color="C2",
                 ms=8,
-                label="開ループ零点 open-loop zeros",
+                label="open-loop zeros",
             )
         ax.set_aspect("equal")
         reach = max(1.2, float(np.max(np.abs(roots))) * 1.05)
@@ -212,9 +216,9 @@ def locus_figure(
         ax.set_ylabel(IM_Z_LABEL, fontsize=11)
         ax.tick_params(labelsize=11)
         ax.set_title(
-            title if title is not None else f"根軌跡 root locus, K = 0 … {gains[-1]:.3g}",
+            title if title is not None else f"root locus, K = 0 … {gains[-1]:.3g}",
             fontsize=11,
         )
-        ax.legend(fontsize=10, loc="upper center", bbox_to_anchor=(0.5, -0.1), ncol=2)
+        ax.legend(fontsize=11, loc="upper center", bbox_to_anchor=(0.5, -0.1), ncol=2)
         ax.grid(False)
     return fig
