@@ -266,11 +266,9 @@ local function layout_markdown_cell(div)
   local text = last and last.t == "Para" and pandoc.utils.stringify(last) or ""
   local caption = text:match("^Table %d+%.%d+") or text:match("^表 %d+%.%d+")
   if text:match(":%s*$") or text:match("：%s*$") or caption then
-    div.content[#div.content] = pandoc.Div({
-      pandoc.RawBlock("typst", "#block(sticky: true)["),
-      last,
-      pandoc.RawBlock("typst", "]"),
-    })
+    -- the cell's own block is the sibling of what follows: it is the one made sticky
+    -- (a sticky paragraph nested inside the cell would stick only within the cell)
+    return { pandoc.RawBlock("typst", "#block(sticky: true)["), div, pandoc.RawBlock("typst", "]") }
   end
   return div
 end
