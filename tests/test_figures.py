@@ -200,19 +200,24 @@ def test_explorer_stores_its_static_views():
 
 
 def test_explorer_widget_cell_is_hidden_and_works_for_every_delay(monkeypatch):
-    ipywidgets = pytest.importorskip("ipywidgets")
+    pytest.importorskip("ipywidgets")
+    import IPython.display  # noqa: PLC0415
+
     cells = explorer_cells()
-    (widget,) = [c for c in cells if "widgets.interact" in "".join(c["source"])]
+    (widget,) = [
+        c for c in cells if c["cell_type"] == "code" and "explorer(" in "".join(c["source"])
+    ]
     assert "hide-cell" in widget["metadata"]["tags"]
-    captured, shown = {}, []
-    monkeypatch.setattr(
-        ipywidgets, "interact", lambda f, **kw: captured.update(f=f, **kw), raising=True
-    )
-    namespace = {"explorer_figure": figures.explorer_figure, "display": shown.append}
+    shown = []
+    monkeypatch.setattr(IPython.display, "display", shown.append)
+    namespace = {"display": lambda view: namespace.update(view=view)}
     exec("".join(widget["source"]), namespace)  # the notebook's own cell
-    d_slider = captured["d"]
-    assert d_slider.min <= 0 and d_slider.max >= 3
+    view = namespace["view"]
+    sliders = {w.description: w for w in view.children if hasattr(w, "continuous_update")}
+    assert set(sliders) == {"g [1/s]", "T [s]", "d"}
+    assert not any(w.continuous_update for w in sliders.values())  # one redraw per drag
+    assert sliders["d"].min <= 0 and sliders["d"].max >= 3
     for d in range(4):
-        captured["f"](g=7.0, T=0.1, d=d)
+        view.f(g=7.0, T=0.1, d=d)
         assert same_points(drawn_poles(shown[-1].axes[0]), numpy_poles(0.7, d))
-    assert np.allclose(drawn_poles(shown[0].axes[0]), [0.3])
+    assert np.allclose(drawn_poles(shown[-4].axes[0]), [0.3])
