@@ -281,6 +281,24 @@ ERRATA = (
         "Table 5.8",
         "wrong claim",
     ),
+    Erratum(
+        "E19",
+        "report eqs. (2)–(3)",
+        r"G_p(z) = \frac{\Theta(z)}{U(z)} = \frac{T}{z^2 - z}",
+        r"$G_d(z) = z^{-1} G_p(z)$: the delayed plant named apart from eq. (2)",
+        "eq. (5.14)",
+        "notation",
+    ),
+    Erratum(
+        "E20",
+        "§2, 表 1, report eq. (13), §5.1",
+        "簡単のため，時刻 $kT$ ($k = 0, 1, 2, \\dots$) でのみ値を持つ離散時間信号，"
+        "及び連続時間信号の両方が存在する",
+        "the §2 sentence rewritten; $u_s(k)$ defined; one name for $\\theta$; "
+        "$1 - gT > 0$ stated before squaring",
+        "Table 5.9",
+        "omission",
+    ),
 )
 
 
