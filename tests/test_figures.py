@@ -190,7 +190,7 @@ def test_explorer_stores_its_static_views():
             i for i, c in enumerate(cells) if f"explorer_grid_figure({d})" in "".join(c["source"])
         ]
         plain = ["".join(o["data"]["text/plain"]) for o in cells[i]["outputs"] if "data" in o]
-        assert plain == ["<Figure size 900x430 with 10 Axes>"]
+        assert plain == ["<Figure size 750x820 with 10 Axes>"]  # 3 columns, 2 blocks
         caption = "".join(cells[i + 1]["source"])
         assert cells[i + 1]["cell_type"] == "markdown" and caption.startswith(
             f"**Figure 6.{d + 1}** — "

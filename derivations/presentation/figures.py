@@ -138,7 +138,7 @@ def _run_figure(run, simulated, title):
         ax.legend(fontsize=8, loc="best")
     fig.suptitle(
         title or f"定数ゲイン g = {run.gain:.1f}, サンプリング周期 T = {run.period:g} s",
-        fontsize=11,
+        fontsize=12,
     )
     return fig
 
@@ -266,7 +266,7 @@ def _explorer_figure(gain, period, delay, samples):
     ax_y.set_ylabel(RATIO_LABEL)
     verdict = "stable" if stable else "unstable"
     ax_y.set_title(
-        f"g = {gain:g} s$^{{-1}}$, T = {period:g} s, d = {delay}: gT = {x:.3g}, "
+        f"g = {gain:g} 1/s, T = {period:g} s, d = {delay}: gT = {x:.3g}, "
         f"bound {bound:.3g} — {verdict}",
         fontsize=10,
     )
@@ -284,33 +284,39 @@ def _explorer_grid_figure(delay, gains, samples):
     bound = float(gain_bound_closed_form(delay, 1))
     poles = [loop_poles(x, delay) for x in xs]
     lim = max(1.5, 1.1 * max(float(np.max(np.abs(p))) for p in poles))
-    fig = Figure(figsize=(9.0, 4.3), layout="constrained")
-    axes = fig.subplots(2, len(xs), gridspec_kw={"height_ratios": [1, 0.85]}, squeeze=False)
+    # three columns, poles above each step response: labels stay >= 8 pt on the page
+    cols = 3
+    blocks = -(-len(xs) // cols)
+    fig = Figure(figsize=(7.5, 4.1 * blocks), layout="constrained")
+    grid = fig.add_gridspec(2 * blocks, cols, height_ratios=[1, 0.85] * blocks)
+    slots = [divmod(i, cols) for i in range(len(xs))]
+    pole_axes = [fig.add_subplot(grid[2 * b, c]) for b, c in slots]
+    step_axes = [fig.add_subplot(grid[2 * b + 1, c]) for b, c in slots]
     k = np.arange(samples + 1)
-    for x, p, ax_z, ax_y in zip(xs, poles, axes[0], axes[1], strict=True):
-        radius = _draw_poles(ax_z, p, lim, ms=7)
-        ax_z.set_xlabel(RE_Z_LABEL, fontsize=9)
-        ax_z.set_ylabel(IM_Z_LABEL, fontsize=9)
+    for x, p, ax_z, ax_y in zip(xs, poles, pole_axes, step_axes, strict=True):
+        radius = _draw_poles(ax_z, p, lim, ms=8)
+        ax_z.set_xlabel(RE_Z_LABEL, fontsize=10)
+        ax_z.set_ylabel(IM_Z_LABEL, fontsize=10)
         stable = x < bound
         ax_z.set_title(
             f"gT = {x:g}\nmax |z| = {radius:.2f}, {'stable' if stable else 'unstable'}",
-            fontsize=10,
+            fontsize=11,
             color="black" if stable else "C3",
         )
         y = ideal_step(x, samples, delay)
         color = "C0" if stable else "C3"
         ax_y.plot(k, y, "-", color=color, lw=0.8)  # the angle ramps between samples
-        ax_y.plot(k, y, "o", color=color, ms=2.5)
+        ax_y.plot(k, y, "o", color=color, ms=3)
         ax_y.axhline(1, color="0.5", lw=0.8, ls=":")
         ax_y.set_ylim(-0.7, 2.7)
-        ax_y.set_xlabel(SAMPLE_LABEL, fontsize=9)
-        ax_y.set_ylabel(RATIO_LABEL, fontsize=9)
+        ax_y.set_xlabel(SAMPLE_LABEL, fontsize=10)
+        ax_y.set_ylabel(RATIO_LABEL, fontsize=10)
         ax_y.grid(alpha=0.3)
         for ax in (ax_z, ax_y):
-            ax.tick_params(labelsize=9)
+            ax.tick_params(labelsize=10)
             ax.locator_params(nbins=4)
     fig.suptitle(
         f"d = {delay}: stable for gT < 2 sin(π/{2 * (2 * delay + 1)}) = {bound:.3g}",
-        fontsize=11,
+        fontsize=12,
     )
     return fig
