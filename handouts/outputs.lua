@@ -49,6 +49,24 @@ local function sole_image(block)
   return block.t == "Para" and #block.content == 1 and block.content[1].t == "Image"
 end
 
+-- A generated "**Table N.M** — ..." line stays on the page of the table right after it
+-- (the two are siblings in the output, so the caption's block can stick to the table).
+local function keep_captions_with_tables(blocks)
+  local out = {}
+  for i, block in ipairs(blocks) do
+    local nxt = blocks[i + 1]
+    local text = block.t == "Para" and pandoc.utils.stringify(block) or ""
+    if nxt and nxt.t == "Table" and (text:match("^Table %d+%.%d+") or text:match("^表 %d+%.%d+")) then
+      table.insert(out, pandoc.RawBlock("typst", "#block(sticky: true)["))
+      table.insert(out, block)
+      table.insert(out, pandoc.RawBlock("typst", "]"))
+    else
+      table.insert(out, block)
+    end
+  end
+  return out
+end
+
 local function choose_output(div)
   local image, latex, markdown, plain = nil, nil, nil, {}
   for _, block in ipairs(div.content) do
@@ -283,6 +301,11 @@ function Div(div)
       return {}
     end
     div = safe_cell(div, cell_index)
+    for _, block in ipairs(div.content) do  -- after safe_cell, which turns raw Typst into a note
+      if block.t == "Div" and block.classes:includes("output") then
+        block.content = keep_captions_with_tables(block.content)
+      end
+    end
   end
   if div.classes:includes("cell") and div.classes:includes("code") then
     number_output_equation(div)
