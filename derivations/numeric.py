@@ -359,8 +359,10 @@ def evaluate_coefficients(F, z, dps: int = 30, subs: dict | None = None) -> tupl
 
     Returns
     -------
-    (num, den) : two lists of sympy.Float
-        Highest power first; ``den[0] == 1``.  A coefficient that vanishes to
+    num : list of sympy.Float
+        The numerator's coefficients, highest power first.
+    den : list of sympy.Float
+        The monic denominator's, highest power first (``den[0] == 1``).  A coefficient that vanishes to
         the working precision (relative to the terms it sums) is ``0``.
 
     Raises

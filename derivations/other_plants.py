@@ -126,7 +126,7 @@ def loop_coefficients(plant, gain: float, delay: int) -> np.ndarray:
 
 
 def motor_c2d(tau: float, period: float, tau_e: float | None = None):
-    """python-control's ZOH discretisation of ``1/(s(tau s + 1))``, times ``1/(tau_e s + 1)`` if given.
+    """The ZOH discretisation of ``1/(s(tau s + 1))`` by python-control, times ``1/(tau_e s + 1)`` if given.
 
     An independent path to the pulse transfer function (python-control's
     own matrix exponential, in floating point), to check the exact one.

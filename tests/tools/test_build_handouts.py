@@ -127,7 +127,7 @@ def test_exercises_without_and_solutions_with_answers(handouts):
     )
     assert "identify(" not in solutions  # the answers' code is hidden, their results shown
     words = " ".join(solutions.split())  # a phrase may be broken across lines
-    assert "limit cycle" in words and "0.618" in words
+    assert "limit cycle" in words and "Jury" in words
     assert all(  # the solutions say on every page that they are for instructors
         page.extract_text().lstrip().startswith("Solutions — for instructors")
         for page in pypdf.PdfReader(handouts / "servo-z_solutions.pdf").pages
@@ -139,16 +139,14 @@ def test_hidden_code_is_hidden_and_other_code_shown(handouts):
     assert "import control as ct" not in text  # the set-up cell is tagged hide-input
     assert "zoh_discretize(1 / s, s, z, T)" in text  # ordinary code is shown
     explorer = text_of(handouts / "code" / "06_explorer.pdf")
-    assert (
-        "FloatSlider" not in explorer and "interactive(" not in explorer
-    )  # hide-cell: the widget cell
-    assert "explorer_figure(g_, T_, d_)" in explorer  # the static fallback
+    assert "explorer(gain" not in explorer  # hide-cell: the widget cell
+    assert "explorer_figure(9.5, 0.1, 1)" in explorer  # the static views
 
 
 def test_inline_code_stays_inline(handouts):
     # the student edition keeps inline code only where the reader types it
     text = " ".join(text_of(handouts / "12_exercises.pdf").split())
-    assert "and run servo-z-analyse mine.csv. Explain" in text
+    assert "started as servo-z-analyse mine.csv," in text
 
 
 def test_equation_numbers_and_math(handouts):
