@@ -201,3 +201,13 @@ def handouts_rebuilt(tmp_path_factory, handouts) -> Path:
         "rebuilt",
         lambda out: ["--stored", "--lang", "en,ja", "--out", out, *executed],
     )
+
+
+@pytest.fixture(autouse=True)
+def _no_analyser_progress_by_the_clock(request, monkeypatch):
+    """The lab tests: the analyser's time-based progress lines off (they depend on the load).
+
+    Progress for long inputs (``PROGRESS_ROWS``) is unaffected and has its own tests.
+    """
+    if "lab" in request.node.path.parts:
+        monkeypatch.setattr("derivations.lab.analyse.PROGRESS_SECONDS", float("inf"))

@@ -16,6 +16,7 @@ replaced only when the new one is complete.
 from __future__ import annotations
 
 import argparse
+import json
 import os
 import re
 import shutil
@@ -108,7 +109,32 @@ def stage(src: Path) -> None:
     (src / "api" / "cli.rst").write_text(cli_page(_parser()), encoding="utf-8")
     (src / "notebooks").mkdir()
     for nb in sorted((ROOT / "notebooks").glob("[0-9][0-9]_*.ipynb")):
-        shutil.copyfile(nb, src / "notebooks" / nb.name)
+        (src / "notebooks" / nb.name).write_text(
+            _display_math_as_blocks(nb.read_text(encoding="utf-8")), encoding="utf-8"
+        )
+
+
+_INLINE_DISPLAY = re.compile(r"(?<=[^\n$])\$\$(?!\$)(.+?)\$\$(?=[^$]|$)", re.S)
+
+
+def _display_math_as_blocks(text: str) -> str:
+    """The notebook with each ``$$...$$`` inside a generated sentence set as its own paragraph.
+
+    pandoc (the PDF) reads display math in the middle of a paragraph; myst (the
+    site) reads it only as a block, and a mid-sentence ``$$`` pairs the dollars
+    of the rest of the paragraph wrongly.  Only generated Markdown outputs
+    are touched; the notebooks themselves stay as they are.
+    """
+    nb = json.loads(text)
+    for cell in nb["cells"]:
+        for output in cell.get("outputs", []):
+            data = output.get("data", {})
+            if "text/markdown" in data:
+                md = "".join(data["text/markdown"])
+                data["text/markdown"] = _INLINE_DISPLAY.sub(
+                    lambda m: "\n\n$$" + m.group(1) + "$$\n\n", md
+                )
+    return json.dumps(nb, ensure_ascii=False, indent=1)
 
 
 def build(out: Path) -> int:
