@@ -114,7 +114,15 @@ def stage(src: Path) -> None:
         )
 
 
-_INLINE_DISPLAY = re.compile(r"(?<=[^\n$])\$\$(?!\$)(.+?)\$\$(?=[^$]|$)", re.S)
+def _blocks(md: str) -> str:
+    """``md`` with every ``$$...$$`` as a paragraph of its own (unchanged if its dollars do not pair)."""
+    parts = md.split("$$")
+    if len(parts) % 2 == 0 or "$$" not in md:
+        return md
+    out = parts[0]
+    for math, after in zip(parts[1::2], parts[2::2]):
+        out += "\n\n$$" + math + "$$\n\n" + after
+    return out
 
 
 def _display_math_as_blocks(text: str) -> str:
@@ -131,9 +139,7 @@ def _display_math_as_blocks(text: str) -> str:
             data = output.get("data", {})
             if "text/markdown" in data:
                 md = "".join(data["text/markdown"])
-                data["text/markdown"] = _INLINE_DISPLAY.sub(
-                    lambda m: "\n\n$$" + m.group(1) + "$$\n\n", md
-                )
+                data["text/markdown"] = _blocks(md)
     return json.dumps(nb, ensure_ascii=False, indent=1)
 
 
