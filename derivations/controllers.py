@@ -120,19 +120,14 @@ def discrete_pi(Kp, Ki, T, z, form: str = "backward") -> sp.Expr:
     return discrete_pid(Kp, Ki, 0, T, z, form)
 
 
-def _low_frequency(expr: sp.Expr, var: sp.Symbol, at) -> tuple[int, sp.Expr]:
-    """``(k, c)`` with ``expr ~ c (var - at)^(-k)`` near ``at``."""
-    num, den = sp.fraction(sp.cancel(sp.together(expr)))
-    N, D = sp.Poly(num, var), sp.Poly(den, var)
-    k = 0
-    x = sp.Poly(var - at, var)
-    while D.eval(at) == 0:
-        D = D.exquo(x)
-        k += 1
-    while N.eval(at) == 0:
-        N = N.exquo(x)
-        k -= 1
-    return k, sp.simplify(N.eval(at) / D.eval(at))
+def _low_frequency(N: sp.Poly, D: sp.Poly, var: sp.Symbol) -> tuple[int, sp.Expr]:
+    """``(k, c)`` with ``N/D ~ c var^(-k)`` near ``var = 0``."""
+    k, x = 0, sp.Poly(var, var)
+    while D.eval(0) == 0:
+        D, k = D.exquo(x), k + 1
+    while N.eval(0) == 0:
+        N, k = N.exquo(x), k - 1
+    return k, N.eval(0) / D.eval(0)
 
 
 def _matched(C, s, z, T, infinite_zeros: int) -> sp.Expr:
@@ -154,13 +149,7 @@ def _matched(C, s, z, T, infinite_zeros: int) -> sp.Expr:
             "the poles or zeros of C(s) have no closed form; use method='tustin' or 'zoh'"
         )
     # C(s) ~ c_s s^-k near s = 0; with z = e^{sT}, (z - 1) ~ s T: the gain matches c_s there
-    k, c_s = 0, None
-    N0, D0, x = N, D, sp.Poly(s, s)
-    while D0.eval(0) == 0:
-        D0, k = D0.exquo(x), k + 1
-    while N0.eval(0) == 0:
-        N0, k = N0.exquo(x), k - 1
-    c_s = N0.eval(0) / D0.eval(0)
+    k, c_s = _low_frequency(N, D, s)
     zero_factors, zero_at_one = _mapped_factors(zeros, z, T)
     pole_factors, pole_at_one = _mapped_factors(poles, z, T)
     c_z = sp.Integer(2) ** infinite_zeros * zero_at_one / pole_at_one
