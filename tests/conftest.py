@@ -13,7 +13,8 @@ from pathlib import Path
 
 import pytest
 import sympy as sp
-from hypothesis import HealthCheck, settings
+from hypothesis import HealthCheck, assume, settings
+from hypothesis import strategies as st
 from references import max_root_modulus, series_coefficients  # noqa: F401  (re-exported)
 
 settings.register_profile(
@@ -211,3 +212,12 @@ def _no_analyser_progress_by_the_clock(request, monkeypatch):
     """
     if "lab" in request.node.path.parts:
         monkeypatch.setattr("derivations.lab.analyse.PROGRESS_SECONDS", float("inf"))
+
+
+@st.composite
+def numeric_polynomials(draw):
+    """A polynomial in z of degree 1-5 with small rational coefficients (Jury and Hurwitz tests)."""
+    n = draw(st.integers(1, 5))
+    c = draw(st.lists(st.fractions(-2, 2, max_denominator=4), min_size=n + 1, max_size=n + 1))
+    assume(c[0] != 0)
+    return sum(sp.Rational(a) * z ** (n - i) for i, a in enumerate(c))

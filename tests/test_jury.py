@@ -9,9 +9,8 @@ from fractions import Fraction
 
 import pytest
 import sympy as sp
-from conftest import T, g, max_root_modulus, z
+from conftest import T, g, max_root_modulus, numeric_polynomials, z
 from hypothesis import assume, given
-from hypothesis import strategies as st
 
 from derivations import jury_conditions, jury_table
 from derivations.jury import next_jury_row
@@ -57,14 +56,6 @@ def test_the_first_three_conditions_are_the_values_at_one_and_minus_one():
     assert first.lhs == R(1, 5) and first.rhs == 2
     assert at_one.lhs == P.subs(z, 1) == R(27, 10)
     assert at_minus_one.lhs == -P.subs(z, -1) == R(3, 10)
-
-
-@st.composite
-def numeric_polynomials(draw):
-    n = draw(st.integers(1, 5))
-    c = draw(st.lists(st.fractions(-2, 2, max_denominator=4), min_size=n + 1, max_size=n + 1))
-    assume(c[0] != 0)
-    return sum(sp.Rational(a) * z ** (n - i) for i, a in enumerate(c))
 
 
 @given(numeric_polynomials())

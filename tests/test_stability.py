@@ -4,7 +4,7 @@
 import numpy as np
 import pytest
 import sympy as sp
-from conftest import T, g, max_root_modulus, w, z
+from conftest import T, g, max_root_modulus, numeric_polynomials, w, z
 from hypothesis import assume, given
 from hypothesis import strategies as st
 
@@ -61,14 +61,6 @@ def test_stable_interval_matches_numpy_roots(P, points):
         if abs(modulus - 1) < 1e-6:
             continue  # too close to the boundary for floating point
         assert (value in S) == (modulus < 1), (P, value, S, modulus)
-
-
-@st.composite
-def numeric_polynomials(draw):
-    n = draw(st.integers(1, 5))
-    c = draw(st.lists(st.fractions(-2, 2, max_denominator=4), min_size=n + 1, max_size=n + 1))
-    assume(c[0] != 0)
-    return sum(sp.Rational(a) * z ** (n - i) for i, a in enumerate(c))
 
 
 @given(numeric_polynomials())
